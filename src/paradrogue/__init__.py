@@ -3,6 +3,29 @@
 Implements Kuk & co.'s "Controllable Drogue for Automated Aerial Refueling"
 (J. Aircraft, DOI 10.2514/1.44758). SI units inside; the paper's imperial data are
 converted once, in :mod:`paradrogue.paper`.
+
+The public API (:mod:`paradrogue.api`)::
+
+    import paradrogue as pd
+    sc = pd.load_scenario("worst-case")
+    res = pd.simulate(sc, seed=3)
+    res.metrics["max_error_after_5s_m"]
+
+A controller of your own is any object with ``period_s`` and ``step(t_s, meas)``
+(:mod:`paradrogue.protocols`): ``pd.simulate(sc, controller=obj)``.
 """
 
 __version__ = "0.1.0"
+
+from .api import (  # noqa: E402
+    Scenario,
+    SimulationResult,
+    builtin_scenarios,
+    controller_for,
+    load_scenario,
+    simulate,
+)
+from .protocols import Controller, ControllerContext, Measurement  # noqa: E402
+
+__all__ = ["__version__", "load_scenario", "builtin_scenarios", "simulate", "controller_for",
+           "Scenario", "SimulationResult", "Controller", "ControllerContext", "Measurement"]

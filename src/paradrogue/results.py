@@ -59,6 +59,28 @@ class SimulationResult:
     def unit(self, name: str) -> str:
         return self.channels[name].unit
 
+    @property
+    def metrics(self) -> dict[str, Any]:
+        """The station-keeping metrics of the run (:func:`paradrogue.metrics.metrics`);
+        needs the reference in ``meta`` (runs of a scenario have it)."""
+        from .metrics import metrics
+
+        return metrics(self)
+
+    def to_pandas(self):
+        """The channels as a :class:`pandas.DataFrame` indexed by ``t_s`` (needs pandas);
+        units in ``df.attrs["units"]``, metadata in ``df.attrs["meta"]``."""
+        try:
+            import pandas as pd
+        except ImportError as exc:  # pragma: no cover - pandas comes with dask in [test]
+            raise ImportError("SimulationResult.to_pandas needs pandas (pip install pandas)"
+                              ) from exc
+        df = pd.DataFrame({n: ch.values for n, ch in self.channels.items() if n != "t_s"},
+                          index=pd.Index(self.t_s, name="t_s"))
+        df.attrs["units"] = {n: ch.unit for n, ch in self.channels.items()}
+        df.attrs["meta"] = dict(self.meta)
+        return df
+
     def add(self, name: str, values, unit: str, description: str) -> None:
         v = np.asarray(values)
         n = self.channels["t_s"].values.size if "t_s" in self.channels else v.size

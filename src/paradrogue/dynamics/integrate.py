@@ -180,7 +180,9 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
     t = t0
     irec = 0
     status[0] = 0
+    mode_in = mode
     for step in range(n_steps + 1):
+        mode_in = mode  # the mode after the previous step, before this sample's breakaway test
         locked = 1 if mode == MODE_STICK else 0
         # ---- sensor sample and filter (beyond the paper; off: perfect measurements) ----
         if s_on == 1 and step % n_sens == 0:
@@ -346,7 +348,9 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
         if ke_max > 0.0 and mechanical_energy(x, pp, False) > ke_max:
             status[0], status[1], status[2] = 3, step + 1, ib
             return irec
-    status[3] = mode
+    # the mode after the last RK4 step, before the final sample's breakaway test: a call that
+    # continues from x repeats that test with its own command (dynamics.loop segments)
+    status[3] = mode_in
     return irec
 
 
@@ -386,9 +390,28 @@ class RawRun:
     u_cmd_deg: np.ndarray
     mode: np.ndarray
     diag: np.ndarray
-    final_mode: int
+    final_mode: int  # joint mode after the last step (before the final sample's breakaway)
     z_ctrl: np.ndarray | None = None  # (n, 8) the controller's z[0:8] in use (held)
     sensor_arrays: dict | None = None  # the sensors' kernel arrays (None: perfect)
+
+
+def kinetic_energy_limit(plant: PackedPlant) -> float:
+    """The divergence check's kinetic-energy ceiling [J]: the whole hose and drogue moving at
+    the true airspeed (at least 30 m/s)."""
+    m_tot = plant.pp[chain.P_MD] + plant.pp[chain.P_ML] * plant.n_links
+    v_ref = max(plant.true_airspeed_mps, 30.0)
+    return float(0.5 * m_tot * v_ref**2)
+
+
+def divergence_message(status: np.ndarray, x: np.ndarray, layout, t0_s: float, dt_s: float,
+                       ke_max_J: float) -> str:
+    """One line naming the time and the state channel of a kernel's divergence ``status``."""
+    t_fail = t0_s + status[1] * dt_s
+    name = layout.state_names[status[2]] if status[2] >= 0 else "?"
+    what = {1: f"state {name} is {x[status[2]]}",
+            2: f"state {name} = {x[status[2]]:.4g} rad/s exceeds {OMEGA_MAX_RAD_S} rad/s",
+            3: f"kinetic energy exceeds {ke_max_J:.4g} J (largest rate: {name})"}
+    return f"simulation diverged at t = {t_fail:.3f} s: {what[int(status[0])]}"
 
 
 def _kernel_args(plant: PackedPlant) -> tuple:
@@ -456,9 +479,7 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
         sens = controller.sensors.kernel_arrays(n_steps, dt, float(controller.period_s))
     y_hist = np.zeros((sens["position_m"].shape[0], 4))
     if ke_max_J is None:
-        m_tot = plant.pp[chain.P_MD] + plant.pp[chain.P_ML] * plant.n_links
-        v_ref = max(plant.true_airspeed_mps, 30.0)
-        ke_max_J = 0.5 * m_tot * v_ref**2
+        ke_max_J = kinetic_energy_limit(plant)
     nrec = n_steps // rec + 2
     t_out = np.zeros(nrec)
     x_out = np.zeros((nrec, lay.size))
@@ -475,13 +496,7 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
                     mode_out, d_out, status, sens["ints"], sens["gain"], sens["position_m"],
                     sens["velocity_mps"], sens["control"], y_hist, z_out)
     if status[0] != 0:
-        t_fail = t0_s + status[1] * dt
-        name = lay.state_names[status[2]] if status[2] >= 0 else "?"
-        what = {1: f"state {name} is {x[status[2]]}",
-                2: f"state {name} = {x[status[2]]:.4g} rad/s exceeds {OMEGA_MAX_RAD_S} rad/s",
-                3: f"kinetic energy exceeds {ke_max_J:.4g} J (largest rate: {name})"}
-        raise DivergenceError(f"simulation diverged at t = {t_fail:.3f} s: "
-                              f"{what[int(status[0])]}")
+        raise DivergenceError(divergence_message(status, x, lay, t0_s, dt, ke_max_J))
     return RawRun(plant, t_out[:nr], x_out[:nr], uc_out[:nr], mode_out[:nr], d_out[:nr],
                   int(status[3]), z_out[:nr] if controller is not None else None,
                   sens if sens["ints"][0] == 1 else None)

@@ -34,6 +34,7 @@ from .schema import Scenario, load_scenario, scenario_from_dict
 
 BUILTIN_DIR = Path(__file__).parent / "builtin"
 GUST_MODES = {"uniform": 1, "frozen": 2}
+UNLIMITED_TRAVEL_DEG = 1000.0  # [actuators] travel_limits = false: no clip in practice
 
 
 # ---------------------------------------------------------------- scenario lookup
@@ -88,6 +89,9 @@ def actuator_model(sc: Scenario) -> ActuatorModel:
         m = ActuatorModel.ideal()
     else:
         m = ActuatorModel.from_rate(a.rate_limit_deg_s, a.bandwidth_hz)
+    if not a.travel_limits:
+        m = replace(m, u_min_deg=-UNLIMITED_TRAVEL_DEG, u_max_deg=UNLIMITED_TRAVEL_DEG,
+                    name=m.name + ", no travel limits")
     if a.stuck_actuator is not None:
         m = m.with_stuck(a.stuck_actuator - 1, a.stuck_deg, a.stuck_time_s)
     return m
@@ -334,6 +338,8 @@ class Prepared:
     seed: int = 0
     gust_series: Any = None
     forebody: Any = None
+    py_controller: Any = None  # a protocols.Controller run between compiled segments
+    alpha_ref_rad: float | None = None  # the controller's trim alpha (None: no controller)
 
 
 CAMPAIGN_PARAMETERS = (
@@ -381,12 +387,20 @@ def _dump(sc: Scenario) -> dict:
 
 
 def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
-            overrides: dict | None = None) -> Prepared:
+            overrides: dict | None = None, controller: Any = None) -> Prepared:
     """Plant, disturbances, controller and initial state of ``sc``.
 
     ``seed`` overrides ``turbulence.seed``; ``control`` False runs the controller-off case
     (actuators fixed at u_trim, the same reference); ``overrides`` are campaign parameters
-    (docs/campaigns.md)."""
+    (docs/campaigns.md); ``controller`` a Python controller object (:mod:`paradrogue.protocols`)
+    that replaces the scenario's design (its trim, reference and timing are kept)."""
+    from .controllers import check_controller, make_controller
+
+    if controller is not None:
+        check_controller(controller)
+        if not sc.controller.enabled:
+            sc = sc.model_copy(update={"controller": sc.controller.model_copy(
+                update={"enabled": True})})
     ov = dict(overrides or {})
     sc = _apply_scenario_overrides(sc, ov)
     seed = sc.turbulence.seed if seed is None else int(seed)
@@ -423,37 +437,60 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
         ql, qd = np.asarray(st_ref.link_quat), np.asarray(st_ref.drogue_quat)
     x0 = initial_state(plant, ql, qd, u_trim, sc.initial.offset_east_m,
                        sc.initial.offset_down_m)
-    spec = reg = None
+    spec = reg = py = alpha_ref = None
     if sc.controller.enabled:
-        reg = regulator_for(sc, design_act)
+        reg = None if c.design == "python" else regulator_for(sc, design_act)
         if c.alpha_ref_deg is not None:
             alpha_ref = math.radians(c.alpha_ref_deg)
         elif c.reference_offset_east_m or c.reference_offset_down_m:
             alpha_ref = math.radians(st_ref.alpha_deg)  # the steady state's own alpha
+        elif reg is None:
+            alpha_ref = math.radians(st_cat.alpha_deg)  # the natural catenary's alpha
         elif c.design.startswith("lqr-hose"):
             alpha_ref = reg.model.alpha_eq_rad  # no gain on alpha: only the joint is fed back
         else:
             alpha_ref = reg.model.alpha_trim_rad
         if ctrl_on:
-            spec = ControllerSpec(reg.K, u_trim, ref, c.period_s, alpha_ref,
-                                  sensors_for(sc, seed))
+            if controller is not None or c.design == "python":
+                if sc.sensors.enabled:
+                    raise InputError("sensors.enabled", True, "the sensor and filter models "
+                                     "run with the compiled regulators only, not with a "
+                                     "Python controller")
+                py = controller if controller is not None else make_controller(c.factory)
+            else:
+                spec = ControllerSpec(reg.K, u_trim, ref, c.period_s, alpha_ref,
+                                      sensors_for(sc, seed))
     return Prepared(sc, plant, x0, np.asarray(u_trim, float), cat, "trim.static_equilibrium",
-                    ref, spec, reg, np.asarray(u_trim, float), plant_act, seed, gusts, fb)
+                    ref, spec, reg, np.asarray(u_trim, float), plant_act, seed, gusts, fb,
+                    py, alpha_ref)
 
 
 def simulate_prepared(prep: Prepared) -> tuple[SimulationResult, float]:
     """Integrate a prepared scenario: (result, wall time of the integration [s])."""
     sc = prep.scenario
     t0 = time.perf_counter()
-    raw = run(prep.plant, prep.x0, sc.run.duration_s, sc.run.dt_s, u_open_deg=prep.u_deg,
-              controller=prep.controller, record_every=sc.run.record_every)
+    if prep.py_controller is not None:
+        from ..dynamics.loop import run_with_controller
+        from .controllers import context_for
+
+        if abs(prep.py_controller.period_s - sc.controller.period_s) > 1e-12:
+            raise InputError("controller.period_s", prep.py_controller.period_s,
+                             f"the controller's period differs from the scenario's "
+                             f"controller.period_s = {sc.controller.period_s}")
+        raw = run_with_controller(prep.plant, prep.x0, sc.run.duration_s,
+                                  prep.py_controller, context_for(prep), sc.run.dt_s,
+                                  u_init_deg=prep.u_deg, record_every=sc.run.record_every)
+    else:
+        raw = run(prep.plant, prep.x0, sc.run.duration_s, sc.run.dt_s,
+                  u_open_deg=prep.u_deg, controller=prep.controller,
+                  record_every=sc.run.record_every)
     wall = time.perf_counter() - t0
     meta = {"scenario": sc.name, "n_links": sc.hose.links, "airspeed_kias": sc.flight.airspeed_kias,
             "altitude_ft": sc.flight.altitude_ft, "dt_s": sc.run.dt_s,
             "joint_model": sc.joint.model, "aero": sc.drogue.aero,
             "true_airspeed_mps": prep.plant.true_airspeed_mps,
             "initial_catenary": prep.catenary_source, "seed": prep.seed,
-            "control": prep.controller is not None,
+            "control": prep.controller is not None or prep.py_controller is not None,
             "control_period_s": sc.controller.period_s,
             "turbulence": sc.turbulence.intensity, "forebody": sc.forebody.enabled,
             "actuators": "ideal" if prep.plant_actuator is None or prep.plant_actuator.is_ideal
@@ -462,6 +499,11 @@ def simulate_prepared(prep: Prepared) -> tuple[SimulationResult, float]:
         meta["controller"] = sc.controller.design
         meta["sensors"] = prep.controller.sensors is not None
         meta["alpha_ref_deg"] = math.degrees(prep.controller.alpha_ref_rad)
+    elif prep.py_controller is not None:
+        meta["controller"] = (sc.controller.design if sc.controller.design != "python"
+                              else "python") + f" ({type(prep.py_controller).__name__})"
+        meta["sensors"] = False
+        meta["alpha_ref_deg"] = math.degrees(prep.alpha_ref_rad)
     res = from_raw_run(raw, meta)
     for k, a in enumerate("ned"):
         res.meta[f"catenary_joint_{a}_m"] = float(prep.catenary_joint_ned_m[k])
@@ -486,17 +528,38 @@ def simulate_prepared(prep: Prepared) -> tuple[SimulationResult, float]:
                                       ("v_down", "m/s"))):
             res.add(f"ctrl_{nm}_{un.replace('/', 'p')}", raw.z_ctrl[:, k], un,
                     f"controller's input {nm} (filter estimate, held between samples)")
-    from ..studies.closed_loop import add_error_channels
+    from ..metrics import add_error_channels
 
     add_error_channels(res)
     return res, wall
 
 
-def run_scenario(sc: Scenario, seed: int | None = None, control: bool | None = None
-                 ) -> tuple[SimulationResult, float]:
-    """Run ``sc`` (closed loop if its controller is enabled and ``control`` is not False):
+def run_scenario(sc: Scenario, seed: int | None = None, control: bool | None = None,
+                 controller: Any = None) -> tuple[SimulationResult, float]:
+    """Run ``sc`` (closed loop if its controller is enabled and ``control`` is not False;
+    ``controller`` a Python controller object replacing the scenario's design):
     (result, wall time of the integration [s])."""
-    return simulate_prepared(prepare(sc, seed, control))
+    return simulate_prepared(prepare(sc, seed, control, controller=controller))
+
+
+def controller_for(sc: Scenario, seed: int | None = None):
+    """The scenario's built-in regulator as a Python controller object
+    (:class:`paradrogue.control.feedback.LinearFeedback`; the protocol of
+    :mod:`paradrogue.protocols`), the same law the compiled loop runs."""
+    from ..control.feedback import LinearFeedback
+
+    if not sc.controller.enabled:
+        raise InputError("controller.enabled", False, "the scenario has no controller")
+    if sc.controller.design == "python":
+        from .controllers import make_controller
+
+        return make_controller(sc.controller.factory)
+    if sc.sensors.enabled:
+        raise InputError("sensors.enabled", True, "the sensor and filter models run with the "
+                         "compiled regulators only")
+    prep = prepare(sc, seed, True)
+    spec = prep.controller
+    return LinearFeedback(spec.K, spec.u_trim_deg, spec.alpha_ref_rad, spec.period_s)
 
 
 # ---------------------------------------------------------------- campaign protocol
@@ -517,7 +580,7 @@ def check_campaign(scenario_spec: dict, parameter_names) -> None:
 def run_one(scenario_spec: dict, overrides: dict, seed: int) -> dict[str, Any]:
     """The campaign run function (docs/campaigns.md): the closed-loop metrics of one run of
     ``scenario_spec`` with ``overrides`` applied and turbulence ``seed``."""
-    from ..studies.closed_loop import metrics
+    from ..metrics import metrics
 
     sc = scenario_from_dict(dict(scenario_spec))
     prep = prepare(sc, int(seed) % 2**63, None, overrides)
@@ -535,4 +598,5 @@ def run_one(scenario_spec: dict, overrides: dict, seed: int) -> dict[str, Any]:
 __all__ = ["Prepared", "prepare", "run_scenario", "simulate_prepared", "run_one",
            "check_campaign", "resolve_scenario", "builtin_names", "trim_for_offset",
            "plant_config", "actuator_model", "regulator_for", "sensors_for", "CAMPAIGN_PARAMETERS",
+           "controller_for",
            "bandwidth_for_rate_hz"]

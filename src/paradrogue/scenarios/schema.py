@@ -94,7 +94,10 @@ class Actuators(_Section):
     ``dynamics = "ideal"`` (no lag, no rate limit) or ``"lag-rate-limit"`` with
     ``rate_limit_deg_s`` and ``bandwidth_hz`` (default: the paper's pairs 10/25/50 deg/s with
     0.7/1.5/3 Hz, interpolated between them, ``control.actuators.bandwidth_for_rate_hz``).
-    A stuck fault: ``stuck_actuator`` (1..4) held at ``stuck_deg`` from ``stuck_time_s``."""
+    A stuck fault: ``stuck_actuator`` (1..4) held at ``stuck_deg`` from ``stuck_time_s``.
+    ``travel_limits = false`` (a study of what the travel costs, not a drogue that exists)
+    removes the strut travel clip (holes 12..1, 23.00..50.03 deg): commands and actuator
+    states then range over +/-1000 deg (the linear aerodynamics extrapolated)."""
 
     holes: list[float] | None = Field(None, min_length=4, max_length=4)
     separation_deg: list[float] | None = Field(None, min_length=4, max_length=4)
@@ -104,6 +107,7 @@ class Actuators(_Section):
     stuck_actuator: int | None = Field(None, ge=1, le=4)
     stuck_deg: float | None = None
     stuck_time_s: float = Field(0.0, ge=0.0)
+    travel_limits: bool = True
 
     @model_validator(mode="after")
     def _one_of(self) -> Actuators:
@@ -209,7 +213,10 @@ class Controller(_Section):
       the linearised N = 1 hose-drogue with the stuck joint, Bryson weights, feedback of the
       joint position and velocity, ``integral_action`` (default true: z extended with the
       integrals of e_E, e_D, anti-windup); ``-lag`` knows the actuator lag (needs
-      ``actuators.dynamics = "lag-rate-limit"``).
+      ``actuators.dynamics = "lag-rate-limit"``);
+    - ``"python"``: a user's controller object (the :mod:`paradrogue.protocols` interface),
+      made by ``factory = "module:function"`` (``function()`` returns the controller; an
+      importable module or a path ``dir/file.py:function``). Runs between compiled segments.
 
     ``reference_offset_east_m`` / ``_down_m``: the commanded ball-joint position relative to
     the natural catenary; the trim setting u_trim is then solved from the statics so that the
@@ -217,7 +224,8 @@ class Controller(_Section):
 
     enabled: bool = False
     design: Literal["lqr-paper", "lqr-paper-lag", "lqr-custom", "lqr-hose",
-                    "lqr-hose-lag"] = "lqr-paper"
+                    "lqr-hose-lag", "python"] = "lqr-paper"
+    factory: str | None = None
     method: Literal["continuous", "discrete-zoh"] = "continuous"
     period_s: float = Field(0.1, gt=0.0, le=1.0)
     reference_offset_east_m: float = Field(0.0, ge=-10.0, le=10.0)
@@ -232,6 +240,14 @@ class Controller(_Section):
     @model_validator(mode="after")
     def _weights(self) -> Controller:
         custom = self.design == "lqr-custom"
+        if self.design == "python" and not self.factory:
+            raise ValueError("design = 'python' needs factory = 'module:function'")
+        if self.factory is not None:
+            if self.design != "python":
+                raise ValueError(f"factory belongs to design = 'python', not '{self.design}'")
+            if ":" not in self.factory or self.factory.startswith(":") or \
+                    self.factory.endswith(":"):
+                raise ValueError(f"factory = {self.factory!r}: must be 'module:function'")
         if self.integral_action is not None and not self.design.startswith("lqr-hose"):
             raise ValueError(f"integral_action belongs to the hose-aware designs "
                              f"('lqr-hose', 'lqr-hose-lag'), not '{self.design}'")
@@ -289,6 +305,13 @@ class Run(_Section):
 class Scenario(_Section):
     """A validated scenario."""
 
+    def with_changes(self, changes: dict[str, Any]) -> Scenario:
+        """A copy with ``changes`` (nested by section, e.g. ``{"hose": {"links": 5}}``)
+        merged in and validated exactly as a file is (errors name the field)."""
+        if not isinstance(changes, dict):
+            raise InputError("changes", changes, "must be a dict of sections")
+        return scenario_from_dict(_merge(self.model_dump(exclude_none=True), changes))
+
     name: str = "scenario"
     description: str = ""
     flight: Flight = Field(default_factory=Flight)
@@ -323,6 +346,14 @@ def _check_keys(model: type[BaseModel], data: dict[str, Any], prefix: str) -> No
         allowed = ", ".join(fields)
         kind = "section" if isinstance(value, dict) else "key"
         raise InputError(path, value, f"unknown {kind}; allowed: {allowed}")
+
+
+def _merge(base: dict[str, Any], upd: dict[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for k, v in upd.items():
+        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) \
+            else v
+    return out
 
 
 def scenario_from_dict(data: dict[str, Any]) -> Scenario:

@@ -1,112 +1,18 @@
-"""Closed-loop station-keeping metrics (Sec. IV, Figs. 10-12).
+"""Closed-loop station-keeping metrics (Sec. IV, Figs. 10-12): see :mod:`paradrogue.metrics`,
+their one home (re-exported here for the studies)."""
 
-The error is the **ball joint's** (coupling's) position minus the reference, in the
-east-down plane of tanker NED (the plane the regulator controls, Eq. 25):
-``e_E = r_E - ref_E``, ``e_D = r_D - ref_D``, ``|e| = hypot(e_E, e_D)``. The reference is
-the natural-catenary ball-joint position plus the commanded offset (the run's metadata
-``reference_joint_{n,e,d}_m``), the same point with the controller on or off.
-
-Metrics of one run (all from the recorded samples, every 0.025 s by default):
-
-- ``max_error_m``: max |e| over the run;
-- ``max_error_after_5s_m``: max |e| for t >= 5 s (the paper: within 5 cm within 5 s);
-- ``time_within_5cm_s``: the earliest time after which |e| stays <= 5 cm to the end of the
-  run (0 if it never leaves; None if the last sample is outside);
-- ``rms_error_m``: RMS of |e| over the whole run;
-- ``max_actuator_rate_deg_s``: the largest actuator rate [deg/s of strut separation]:
-  lagged actuators, the finite difference of the actuator state over one recorded step;
-  ideal actuators (which jump at each control sample), the largest command change per
-  control period, the rate an actuator would need to follow the zero-order-hold command;
-- ``saturated_fraction``: fraction of samples at which any actuator command sits at a
-  travel limit (holes 12 or 1, 23.00 / 50.03 deg).
-"""
-
-from __future__ import annotations
-
-from typing import Any
-
-import numpy as np
-
-from ..aero.struts import U_MAX_DEG, U_MIN_DEG
-from ..results import SimulationResult
-
-HOLD_TOLERANCE_M = 0.05  # the paper's +/- 5 cm
-SETTLE_WINDOW_S = 5.0  # "within 5 s"
-
-
-def error_components(res: SimulationResult) -> tuple[np.ndarray, np.ndarray]:
-    """(e_E, e_D) [m]: ball joint minus the reference, tanker NED."""
-    m = res.meta
-    e = res["joint_e_m"] - m["reference_joint_e_m"]
-    d = res["joint_d_m"] - m["reference_joint_d_m"]
-    return e, d
-
-
-def add_error_channels(res: SimulationResult) -> None:
-    """Add ``error_e_m``, ``error_d_m``, ``error_m`` to a result (in place)."""
-    e, d = error_components(res)
-    res.add("error_e_m", e, "m", "ball joint minus reference, east")
-    res.add("error_d_m", d, "m", "ball joint minus reference, down")
-    res.add("error_m", np.hypot(e, d), "m", "station-keeping error |e| in the east-down plane")
-
-
-def time_within(t_s: np.ndarray, err_m: np.ndarray, tol_m: float = HOLD_TOLERANCE_M
-                ) -> float | None:
-    """Earliest time after which ``err_m`` stays <= ``tol_m`` to the end (None if never)."""
-    out = np.flatnonzero(err_m > tol_m)
-    if out.size == 0:
-        return float(t_s[0])
-    if out[-1] == err_m.size - 1:
-        return None
-    return float(t_s[out[-1] + 1])
-
-
-def max_actuator_rate_deg_s(res: SimulationResult) -> float:
-    """See the module docstring (ideal: command change per control period)."""
-    t = res.t_s
-    if res.meta.get("actuators", "ideal") == "ideal":
-        u = np.column_stack([res[f"u{k}_cmd_deg"] for k in range(1, 5)])
-        period = float(res.meta.get("control_period_s", 0.1))
-    else:
-        u = np.column_stack([res[f"u{k}_deg"] for k in range(1, 5)])
-        period = None
-    if t.size < 2:
-        return 0.0
-    du = np.abs(np.diff(u, axis=0))
-    if period is not None:
-        return float(du.max() / period)
-    return float((du / np.diff(t)[:, None]).max())
-
-
-def saturated_fraction(res: SimulationResult) -> float:
-    u = np.column_stack([res[f"u{k}_cmd_deg"] for k in range(1, 5)])
-    sat = (u <= U_MIN_DEG + 1e-9) | (u >= U_MAX_DEG - 1e-9)
-    return float(np.mean(np.any(sat, axis=1)))
-
-
-def metrics(res: SimulationResult, tol_m: float = HOLD_TOLERANCE_M,
-            window_s: float = SETTLE_WINDOW_S) -> dict[str, Any]:
-    """The closed-loop metrics of one run (module docstring), JSON-ready."""
-    if "error_m" not in res:
-        add_error_channels(res)
-    t = res.t_s
-    err = res["error_m"]
-    after = t >= window_s - 1e-9
-    e, d = res["error_e_m"], res["error_d_m"]
-    return {
-        "max_error_m": float(err.max()),
-        "max_error_after_5s_m": float(err[after].max()) if after.any() else None,
-        "time_within_5cm_s": time_within(t, err, tol_m),
-        "rms_error_m": float(np.sqrt(np.mean(err**2))),
-        "max_actuator_rate_deg_s": max_actuator_rate_deg_s(res),
-        "saturated_fraction": saturated_fraction(res),
-        "max_abs_error_east_m": float(np.abs(e).max()),
-        "max_abs_error_down_m": float(np.abs(d).max()),
-        "final_error_m": float(err[-1]),
-        "mean_error_after_5s_m": float(np.mean(err[after])) if after.any() else None,
-        "joint_slip_fraction": float(np.mean(res["friction_mode"])),
-    }
-
+from ..metrics import (  # noqa: F401
+    HOLD_TOLERANCE_M,
+    SETTLE_WINDOW_S,
+    add_error_channels,
+    authority_exhausted_fraction,
+    error_components,
+    max_actuator_rate_deg_s,
+    metrics,
+    saturated_fraction,
+    time_within,
+)
 
 __all__ = ["metrics", "add_error_channels", "error_components", "time_within",
-           "max_actuator_rate_deg_s", "saturated_fraction", "HOLD_TOLERANCE_M"]
+           "max_actuator_rate_deg_s", "saturated_fraction", "authority_exhausted_fraction",
+           "HOLD_TOLERANCE_M", "SETTLE_WINDOW_S"]

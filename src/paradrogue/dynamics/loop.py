@@ -1,0 +1,185 @@
+"""A Python-side controller in the loop: compiled segments of one control period each.
+
+Any object implementing :class:`paradrogue.protocols.Controller` closes the loop here. At
+each sample ``t_k = t0 + k T`` (T = ``controller.period_s``, a multiple of ``dt_s``):
+
+1. the :class:`~paradrogue.protocols.Measurement` is read from the state (ball-joint position
+   and velocity, alpha, beta of the relative wind, the drogue's rates, the actuator states),
+   exactly the quantities the compiled regulator reads (docs/interfaces.md);
+2. ``u_cmd = clip(controller.step(t_k, meas))`` (the plant's travel, Table 1); an ideal
+   actuator takes it at once, a lagged one follows through the lag -> rate limit -> clip
+   chain (Eq. 22);
+3. the compiled loop (:func:`paradrogue.dynamics.integrate.run_kernel`, controller off,
+   command held) advances ``T / dt_s`` RK4 steps, the joint's stick-slip mode carried over.
+
+So a controller written in Python sees the same plant, the same measurements and the same
+zero-order hold as a compiled one, and (for the same law) gives the same trajectory
+(tests/verification/test_controller_interface.py checks 1e-6 m).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import DivergenceError, InputError, check_positive
+from ..paper import SIM_DT_S
+from ..protocols import ControllerContext, Measurement
+from . import chain
+from .chain import Work
+from .friction import MODE_SLIP, MODE_STICK
+from .integrate import RawRun, _rhs, divergence_message, kinetic_energy_limit
+from .plant import PackedPlant
+
+
+def measure(plant: PackedPlant, x: np.ndarray, t_s: float, u_cmd_deg: np.ndarray,
+            reference_ned_m: np.ndarray, work: tuple | None = None) -> Measurement:
+    """The :class:`Measurement` of state ``x`` at ``t_s`` (kinematic quantities only: the
+    joint's friction mode does not enter them)."""
+    w = work if work is not None else Work(plant.n_links).tuple()
+    lay = plant.layout
+    xdot = np.zeros(lay.size)
+    _rhs(float(t_s), x, u_cmd_deg, 0, chain.FRIC_NONE, np.zeros(3), plant.args, w, xdot)
+    d = w[22]
+    rj = d[chain.D_RJ:chain.D_RJ + 3].copy()
+    return Measurement(
+        t_s=float(t_s),
+        joint_error_ned_m=rj - reference_ned_m,
+        joint_velocity_ned_mps=d[chain.D_VJ:chain.D_VJ + 3].copy(),
+        alpha_rad=float(d[chain.D_ALPHA]),
+        beta_rad=float(d[chain.D_BETA]),
+        omega_body_rad_s=x[lay.omega_drogue].copy(),
+        actuator_deg=x[lay.u_act].copy(),
+        u_cmd_prev_deg=np.array(u_cmd_deg, dtype=float),
+        joint_ned_m=rj,
+    )
+
+
+def _command(controller, t_s: float, meas: Measurement, u_min_deg: float,
+             u_max_deg: float) -> np.ndarray:
+    try:
+        u = np.asarray(controller.step(t_s, meas), dtype=float).reshape(-1)
+    except (TypeError, ValueError) as exc:
+        raise InputError("controller.step", type(controller).__name__,
+                         f"must return 4 strut commands [deg] ({exc})") from exc
+    if u.shape != (4,):
+        raise InputError("controller.step", u.shape, "must return 4 strut commands [deg]")
+    if not np.all(np.isfinite(u)):
+        raise DivergenceError(f"controller {type(controller).__name__} returned a non-finite "
+                              f"command {u.tolist()} at t = {t_s:.3f} s")
+    return np.clip(u, u_min_deg, u_max_deg)
+
+
+def run_with_controller(plant: PackedPlant, x0: np.ndarray, duration_s: float,
+                        controller, ctx: ControllerContext, dt_s: float = SIM_DT_S,
+                        u_init_deg=None, record_every: int = 1, stick_at_start: bool = True,
+                        t0_s: float = 0.0, ke_max_J: float | None = None) -> RawRun:
+    """Integrate ``plant`` from ``x0`` with a Python-side ``controller`` (module docstring).
+
+    Parameters
+    ----------
+    plant, x0 : the packed plant and its initial state (``plant.layout``).
+    duration_s, dt_s : run length and RK4 step [s]; ``duration_s`` a multiple of ``dt_s``.
+    controller : an object with ``period_s`` and ``step(t_s, meas) -> u_cmd_deg`` (4,),
+        optionally ``reset(ctx)`` (called here, once, before the first sample).
+    ctx : :class:`ControllerContext` handed to ``reset``; its ``reference_ned_m`` defines
+        the measured error.
+    u_init_deg : (4,) command held before the first sample (default: the actuator states).
+
+    Returns
+    -------
+    RawRun, as :func:`paradrogue.dynamics.integrate.run` (``z_ctrl`` None).
+    """
+    from .integrate import run_kernel
+
+    dt = check_positive("run.dt_s", dt_s, "s")
+    dur = check_positive("run.duration_s", duration_s, "s")
+    n_steps = int(round(dur / dt))
+    if abs(n_steps * dt - dur) > 1e-9 * max(1.0, dur):
+        raise InputError("run.duration_s", duration_s, f"must be a multiple of dt_s = {dt}")
+    period = getattr(controller, "period_s", None)
+    try:
+        period = float(period)
+    except (TypeError, ValueError) as exc:
+        raise InputError("controller.period_s", period, "a controller needs a sample period "
+                         "[s]") from exc
+    n_ctrl = int(round(period / dt)) if math.isfinite(period) else 0
+    if n_ctrl < 1 or abs(n_ctrl * dt - period) > 1e-9:
+        raise InputError("controller.period_s", period, f"must be a multiple of dt_s = {dt}")
+    if not callable(getattr(controller, "step", None)):
+        raise InputError("controller", type(controller).__name__,
+                         "needs a step(t_s, meas) -> u_cmd_deg method")
+    rec = int(record_every)
+    if rec < 1:
+        raise InputError("run.record_every", record_every, "must be >= 1")
+    lay = plant.layout
+    x = np.array(x0, dtype=float).reshape(-1).copy()
+    if x.size != lay.size:
+        raise InputError("x0", x.size, f"state must have {lay.size} entries")
+    if not np.all(np.isfinite(x)):
+        bad = int(np.flatnonzero(~np.isfinite(x))[0])
+        raise DivergenceError(f"t = {t0_s:.3f} s: initial state {lay.state_names[bad]} is "
+                              f"{x[bad]}")
+    ref = np.asarray(ctx.reference_ned_m, dtype=float).reshape(3)
+    u_min, u_max = float(plant.ap[chain.A_UMIN]), float(plant.ap[chain.A_UMAX])  # travel
+    u_cmd = x[lay.u_act].copy() if u_init_deg is None else \
+        np.clip(np.asarray(u_init_deg, float).reshape(4), u_min, u_max)
+    if ke_max_J is None:
+        ke_max_J = kinetic_energy_limit(plant)
+    reset = getattr(controller, "reset", None)
+    if callable(reset):
+        reset(ctx)
+    # kernel arrays, allocated once and reused by every segment
+    rec_k = rec if n_ctrl % rec == 0 else 1
+    nrec_seg = n_ctrl // rec_k + 2
+    t_seg = np.zeros(nrec_seg)
+    x_seg = np.zeros((nrec_seg, lay.size))
+    uc_seg = np.zeros((nrec_seg, 4))
+    mode_seg = np.zeros(nrec_seg, dtype=np.int64)
+    d_seg = np.zeros((nrec_seg, chain.D_SIZE))
+    z_seg = np.zeros((nrec_seg, 8))
+    status = np.zeros(4, dtype=np.int64)
+    w = Work(plant.n_links).tuple()
+    K0 = np.zeros((4, 8))
+    zeros3 = np.zeros(3)
+    sens_i = np.zeros(4, dtype=np.int64)
+    sens_g = np.zeros((2, 2, 2))
+    sens_p = np.zeros((1, 2))
+    sens_c = np.zeros((1, 4))
+    y_hist = np.zeros((1, 4))
+    out_t, out_x, out_u, out_m, out_d = [], [], [], [], []
+    mode = MODE_STICK if stick_at_start else MODE_SLIP
+    n_seg = -(-n_steps // n_ctrl)
+    step0 = 0
+    for k in range(n_seg):
+        t_k = t0_s + step0 * dt
+        meas = measure(plant, x, t_k, u_cmd, ref, w)
+        u_cmd = _command(controller, t_k, meas, u_min, u_max)
+        n_here = min(n_ctrl, n_steps - step0)
+        nr = run_kernel(x, t_k, dt, n_here, mode, u_cmd, K0, 0, 1, u_cmd, zeros3, 0.0,
+                        float(ke_max_J), rec_k, plant.args, w, t_seg, x_seg, uc_seg, mode_seg,
+                        d_seg, status, sens_i, sens_g, sens_p, sens_p, sens_c, y_hist, z_seg)
+        if status[0] != 0:
+            raise DivergenceError(divergence_message(status, x, lay, t_k, dt, ke_max_J))
+        last = k == n_seg - 1
+        keep = nr if last else nr - 1  # the next segment's first record replaces the last
+        out_t.append(t_seg[:keep].copy())
+        out_x.append(x_seg[:keep].copy())
+        out_u.append(uc_seg[:keep].copy())
+        out_m.append(mode_seg[:keep].copy())
+        out_d.append(d_seg[:keep].copy())
+        mode = int(status[3])
+        step0 += n_here
+    t_all = np.concatenate(out_t)
+    x_all, u_all = np.concatenate(out_x), np.concatenate(out_u)
+    m_all, d_all = np.concatenate(out_m), np.concatenate(out_d)
+    if rec_k != rec:  # thin to every rec-th step (and the last), as run() records
+        idx = np.arange(t_all.size)
+        sel = (idx % rec == 0) | (idx == t_all.size - 1)
+        t_all, x_all, u_all, m_all, d_all = (a[sel] for a in (t_all, x_all, u_all, m_all,
+                                                             d_all))
+    return RawRun(plant, t_all, x_all, u_all, m_all, d_all, mode, None, None)
+
+
+__all__ = ["run_with_controller", "measure"]

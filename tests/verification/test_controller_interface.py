@@ -1,0 +1,126 @@
+"""Verifies the controller plug-in path (paradrogue.protocols, dynamics.loop): a Python-side
+controller run between compiled segments gives the same trajectory as the compiled loop
+(1e-6 m, far above the 1e-14 m of float rounding that separates them), and a controller
+that holds the trim reproduces the controller-off run."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import paradrogue as pd
+from paradrogue.control.feedback import HoldTrim, LinearFeedback
+from paradrogue.errors import DivergenceError, InputError
+
+TOL_M = 1e-6
+
+
+def _max_joint_diff(a, b) -> float:
+    return max(float(np.abs(a[f"joint_{x}_m"] - b[f"joint_{x}_m"]).max()) for x in "ned")
+
+
+@pytest.mark.parametrize("name,seed", [("worst-case", 2), ("worst-case-hose-lqr", 3),
+                                       ("bandwidth-25", 4)])
+def test_builtin_controller_through_python_path_matches_compiled(name, seed):
+    """Paper LQR (K 4x8), hose LQR with integrals and anti-windup (4x10, saturating), and
+    the lag-aware paper design with lagged, rate-limited actuators (4x12)."""
+    sc = pd.load_scenario(name)
+    compiled = pd.simulate(sc, seed=seed)
+    ctl = pd.controller_for(sc, seed=seed)
+    assert isinstance(ctl, LinearFeedback)
+    python = pd.simulate(sc, seed=seed, controller=ctl)
+    assert python.t_s.shape == compiled.t_s.shape
+    np.testing.assert_allclose(python.t_s, compiled.t_s, atol=1e-12)
+    assert _max_joint_diff(python, compiled) <= TOL_M
+    assert python.metrics["max_error_after_5s_m"] == pytest.approx(
+        compiled.metrics["max_error_after_5s_m"], abs=TOL_M)
+
+
+def test_hold_trim_reproduces_control_off():
+    sc = pd.load_scenario("worst-case")
+    off = pd.simulate(sc, seed=5, control=False)
+    held = pd.simulate(sc, seed=5, controller=HoldTrim())
+    assert _max_joint_diff(off, held) <= TOL_M
+
+
+def test_record_every_not_dividing_the_period():
+    """record_every = 3 does not divide the 4 steps of a period: the records are still every
+    third step and the last, as the compiled loop records them."""
+    sc = pd.load_scenario("worst-case").with_changes({"run": {"record_every": 3,
+                                                              "duration_s": 3.0}})
+    compiled = pd.simulate(sc, seed=1)
+    python = pd.simulate(sc, seed=1, controller=pd.controller_for(sc, seed=1))
+    np.testing.assert_allclose(python.t_s, compiled.t_s, atol=1e-12)
+    assert _max_joint_diff(python, compiled) <= TOL_M
+
+
+class _Bad:
+    period_s = 0.1
+
+    def __init__(self, out):
+        self.out = out
+
+    def step(self, t_s, meas):
+        return self.out
+
+
+def test_bad_controllers_are_named_errors():
+    sc = pd.load_scenario("worst-case").with_changes({"run": {"duration_s": 1.0}})
+    with pytest.raises(InputError, match="controller.step"):
+        pd.simulate(sc, controller=_Bad([30.0, 30.0, 30.0]))
+    with pytest.raises(DivergenceError, match="non-finite command"):
+        pd.simulate(sc, controller=_Bad([30.0, np.nan, 30.0, 30.0]))
+    slow = _Bad([30.0] * 4)
+    slow.period_s = 0.07
+    with pytest.raises(InputError, match="period_s"):
+        pd.simulate(sc, controller=slow)
+    with pytest.raises(InputError, match="step"):
+        pd.simulate(sc, controller=object())
+
+
+def test_measurement_fields_and_context():
+    """The controller sees named fields with the documented shapes, and reset(ctx) first."""
+    seen = {}
+
+    class Spy:
+        period_s = 0.1
+
+        def reset(self, ctx):
+            seen["ctx"] = ctx
+
+        def step(self, t_s, meas):
+            seen.setdefault("meas", meas)
+            return seen["ctx"].u_trim_deg
+
+    sc = pd.load_scenario("worst-case").with_changes({"run": {"duration_s": 0.5}})
+    pd.simulate(sc, seed=1, controller=Spy())
+    ctx, m = seen["ctx"], seen["meas"]
+    assert ctx.u_trim_deg.shape == (4,) and ctx.travel_deg == (23.0, 50.03)
+    assert ctx.period_s == 0.1 and ctx.dt_s == 0.025
+    for f, n in (("joint_error_ned_m", 3), ("joint_velocity_ned_mps", 3),
+                 ("omega_body_rad_s", 3), ("actuator_deg", 4)):
+        assert getattr(m, f).shape == (n,)
+    # the run starts 1 m below the reference (worst case's initial offset)
+    assert m.joint_error_ned_m[2] == pytest.approx(1.0, abs=0.02)
+
+
+def test_factory_in_a_scenario_file(tmp_path):
+    """design = "python" with factory = "file.py:function" runs the user's controller."""
+    src = tmp_path / "ctl.py"
+    src.write_text("import numpy as np\n"
+                   "class C:\n    period_s = 0.1\n"
+                   "    def reset(self, ctx): self.u = ctx.u_trim_deg\n"
+                   "    def step(self, t, m): return self.u\n"
+                   "def make(): return C()\n")
+    sc = pd.load_scenario("worst-case").with_changes(
+        {"controller": {"design": "python", "factory": f"{src}:make"},
+         "run": {"duration_s": 2.0}})
+    res = pd.simulate(sc, seed=1)
+    off = pd.simulate(sc, seed=1, control=False)
+    assert _max_joint_diff(res, off) <= TOL_M
+    with pytest.raises(InputError, match="factory"):
+        pd.load_scenario("worst-case").with_changes({"controller": {"design": "python"}})
+    bad = pd.load_scenario("worst-case").with_changes(
+        {"controller": {"design": "python", "factory": f"{tmp_path}/nope.py:make"}})
+    with pytest.raises(InputError, match="no such file"):
+        pd.simulate(bad)
