@@ -39,17 +39,17 @@ def test_worst_case_uncontrolled_motion_about_4_m(worst):
     assert 2.0 <= med <= 8.0
 
 
-def test_worst_case_lqr_attenuates_but_does_not_hold_5_cm(worst):
+def test_worst_case_lqr_attenuates(worst):
     """Paper: with the LQR the error is within +/-5 cm within 5 s. Not reproduced: with the
     paper's weights (unchanged) the commands saturate (about half the time) and the error
-    after 5 s stays at tens of cm. What holds: the LQR cuts the error after 5 s by more than
-    a factor 2 for every seed against the uncontrolled run on the same record."""
+    after 5 s stays at tens of cm (printed; the verdict is the report's). What must hold: the
+    LQR cuts the error after 5 s by more than a factor 2 for every seed against the
+    uncontrolled run on the same record."""
     on = np.array([m["max_error_after_5s_m"] for m in worst["on"]])
     off = np.array([m["max_error_after_5s_m"] for m in worst["off"]])
     print(f"paper <= 0.05 m after 5 s; ours median {np.median(on):.3f} m "
           f"(uncontrolled {np.median(off):.2f} m)")
     assert np.all(on < 0.5 * off)
-    assert np.median(on) > TOL_M  # the claim fails in this model (docs/closed_loop.md)
 
 
 def test_lqr_settles_initial_offset_within_5_cm_in_5_s():
@@ -65,8 +65,8 @@ def test_lqr_settles_initial_offset_within_5_cm_in_5_s():
 def test_bandwidth_10_vs_50_light_turbulence_forebody():
     """Paper: with 10 deg/s (0.7 Hz) actuators the error still settles within 5 cm for light
     turbulence plus the forebody, more slowly. Not reproduced (error after 5 s tens of cm for
-    every rate). What holds: the slower actuator is worse (median error after 5 s at 10 deg/s
-    above that at 50 deg/s) and control at 10 deg/s still beats no control."""
+    every rate; printed). What must hold: the slower actuator is worse (median error after
+    5 s at 10 deg/s above that at 50 deg/s) and control at 10 deg/s still beats no control."""
     s10 = summarise(over_seeds(resolve_scenario("bandwidth-10"), SEEDS))
     s50 = summarise(over_seeds(resolve_scenario("bandwidth-50"), SEEDS))
     off = summarise(over_seeds(resolve_scenario("bandwidth-10"), SEEDS, False))
@@ -75,19 +75,17 @@ def test_bandwidth_10_vs_50_light_turbulence_forebody():
           f"{off['median_max_error_after_5s_m']:.3f} m")
     assert s10["median_max_error_after_5s_m"] > s50["median_max_error_after_5s_m"]
     assert s10["median_max_error_after_5s_m"] < off["median_max_error_after_5s_m"]
-    assert s10["hold_fraction"] < 1.0  # the claim fails in this model
 
 
 def test_smallest_rate_for_worst_case():
-    """Paper: 15 deg/s suffices for the worst case. Ours: no rate of the grid holds 5 cm (the
-    ideal actuator does not either); the smallest holding rate is reported as None, and the
-    error after 5 s falls with the rate limit (5 deg/s worse than 50 deg/s)."""
+    """Paper: 15 deg/s suffices for the worst case. Ours: no rate of the grid holds 5 cm with
+    the paper's design (the ideal actuator does not either; printed, the report's verdict).
+    What must hold: the error after 5 s falls with the rate limit (5 deg/s worse than 50)."""
     s = rate_sweep("worst-case", (5.0, 15.0, 50.0), SEEDS[:4])
     rows = {r["rate_deg_s"]: r for r in s["rows"]}
     print(f"paper 15 deg/s; ours smallest holding {s['smallest_holding_rate_deg_s']}, medians "
           + ", ".join(f"{k:g}: {v['median_max_error_after_5s_m']:.3f} m" for k, v in
                       rows.items()) + f", ideal {s['ideal']['median_max_error_after_5s_m']:.3f}")
-    assert s["smallest_holding_rate_deg_s"] is None
     assert rows[5.0]["median_max_error_after_5s_m"] > rows[50.0]["median_max_error_after_5s_m"]
 
 

@@ -10,7 +10,8 @@ import numpy as np
 from .common import echo_json
 
 METRIC_KEYS = ("max_error_m", "max_error_after_5s_m", "time_within_5cm_s", "rms_error_m",
-               "max_actuator_rate_deg_s", "saturated_fraction", "seed")
+               "rms_error_after_5s_m", "max_actuator_rate_deg_s", "saturated_fraction",
+               "authority_exhausted_fraction", "seed")
 
 
 def _overview_plot(res, path: Path) -> None:
@@ -45,8 +46,14 @@ def _overview_plot(res, path: Path) -> None:
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
               default=None, help="Write time histories (CSV, HDF5) and plots here.")
 @click.option("--json", "as_json", is_flag=True, help="Print the metrics as JSON.")
+@click.option("--design", type=str, default=None,
+              help="Override [controller] design (e.g. lqr-paper, lqr-hose, lqr-hose-lag); "
+                   "enables the controller.")
+@click.option("--rate-limit-deg-s", "rate_limit", type=float, default=None,
+              help="Lagged, rate-limited actuators at this rate [deg/s], the bandwidth from "
+                   "the paper's pairing (0.7/1.5/3 Hz at 10/25/50 deg/s, interpolated).")
 def simulate(scenario: str, no_control: bool, seed: int | None, out_dir: Path | None,
-             as_json: bool) -> None:
+             as_json: bool, design: str | None, rate_limit: float | None) -> None:
     """Run SCENARIO (a builtin name such as worst-case, or a TOML file).
 
     The error is the ball joint's position minus the reference (natural catenary plus the
@@ -56,7 +63,13 @@ def simulate(scenario: str, no_control: bool, seed: int | None, out_dir: Path | 
     from ..scenarios.run import resolve_scenario as resolve
     from ..studies.closed_loop import metrics
 
+    from ..scenarios.overrides import with_design, with_rate_limit
+
     sc = resolve(scenario)
+    if rate_limit is not None:
+        sc = with_rate_limit(sc, rate_limit)
+    if design is not None:
+        sc = with_design(sc, design)
     prep = prepare(sc, seed, control=not no_control)
     res, wall = simulate_prepared(prep)
     m = metrics(res)
@@ -64,8 +77,8 @@ def simulate(scenario: str, no_control: bool, seed: int | None, out_dir: Path | 
     summary["seed"] = prep.seed
     summary.update({
         "scenario": sc.name,
-        "control": prep.controller is not None,
-        "controller": sc.controller.design if prep.controller is not None else None,
+        "control": prep.controller is not None or prep.py_controller is not None,
+        "controller": res.meta.get("controller"),
         "duration_s": float(res.t_s[-1]),
         "wall_time_s": wall,
         "reference_joint_ned_m": [float(x) for x in prep.reference_ned_m],
@@ -115,7 +128,9 @@ def simulate(scenario: str, no_control: bool, seed: int | None, out_dir: Path | 
                f"max error {m['max_error_m']:.3f} m, after 5 s {m['max_error_after_5s_m']:.3f} m, "
                f"within 5 cm from {'never' if tw is None else f'{tw:.2f} s'}, "
                f"rms {m['rms_error_m']:.3f} m, max rate {m['max_actuator_rate_deg_s']:.1f} deg/s, "
-               f"saturated {100 * m['saturated_fraction']:.0f} %")
+               f"rms after 5 s {m['rms_error_after_5s_m']:.3f} m, "
+               f"saturated {100 * m['saturated_fraction']:.0f} % "
+               f"(authority exhausted {100 * m['authority_exhausted_fraction']:.0f} %)")
     for k, v in summary.get("files", {}).items():
         click.echo(f"  {k}: {v}")
 
