@@ -59,11 +59,10 @@ def simulate(scenario: str, no_control: bool, seed: int | None, out_dir: Path | 
     The error is the ball joint's position minus the reference (natural catenary plus the
     commanded offset) in the east-down plane (docs/closed_loop.md). With --out and a
     controller in the scenario, the controller-off run is made too for the Fig. 12 plot."""
+    from ..scenarios.overrides import with_design, with_rate_limit
     from ..scenarios.run import prepare, simulate_prepared
     from ..scenarios.run import resolve_scenario as resolve
     from ..studies.closed_loop import metrics
-
-    from ..scenarios.overrides import with_design, with_rate_limit
 
     sc = resolve(scenario)
     if rate_limit is not None:
