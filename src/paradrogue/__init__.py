@@ -24,8 +24,10 @@ from .api import (  # noqa: E402
     controller_for,
     load_scenario,
     simulate,
+    with_aero,
 )
 from .protocols import Controller, ControllerContext, Measurement  # noqa: E402
 
 __all__ = ["__version__", "load_scenario", "builtin_scenarios", "simulate", "controller_for",
-           "Scenario", "SimulationResult", "Controller", "ControllerContext", "Measurement"]
+           "with_aero", "Scenario", "SimulationResult", "Controller", "ControllerContext",
+           "Measurement"]

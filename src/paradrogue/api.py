@@ -35,7 +35,8 @@ def builtin_scenarios() -> list[str]:
 
 
 def simulate(scenario: Scenario | str | Path, seed: int | None = None,
-             control: bool | None = None, controller: Any = None) -> SimulationResult:
+             control: bool | None = None, controller: Any = None,
+             aero: Any = None) -> SimulationResult:
     """Run a scenario; returns the :class:`~paradrogue.results.SimulationResult` (channels
     with units, ``.metrics``, ``.meta``; the integration's wall time in
     ``meta["wall_time_s"]``).
@@ -48,13 +49,27 @@ def simulate(scenario: Scenario | str | Path, seed: int | None = None,
     controller : any object with ``period_s`` and ``step(t_s, meas) -> u_cmd_deg``
         (optionally ``reset(ctx)``; :mod:`paradrogue.protocols`), replacing the scenario's
         design; it runs between compiled segments of one period.
+    aero : a drogue aero model object (:mod:`paradrogue.aero.models`: anything with
+        ``coefficients(u_deg, alpha_deg, beta_deg)``) used for the plant, statics and design,
+        in place of ``[drogue] aero``.
     """
     from .scenarios.run import run_scenario
 
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    if aero is not None:
+        sc = with_aero(sc, aero)
     res, wall = run_scenario(sc, seed, control, controller=controller)
     res.meta["wall_time_s"] = wall
     return res
+
+
+def with_aero(scenario: Scenario, aero: Any) -> Scenario:
+    """``scenario`` with the drogue aero model ``aero`` (an object, registered in this
+    process as ``"registered:..."``, or a reference string such as ``"fit:PATH"``)."""
+    from .aero.models import register_aero
+
+    ref = aero if isinstance(aero, str) else register_aero(f"api-{id(aero):x}", aero)
+    return scenario.with_changes({"drogue": {"aero": ref}})
 
 
 def controller_for(scenario: Scenario | str | Path, seed: int | None = None):
@@ -65,5 +80,5 @@ def controller_for(scenario: Scenario | str | Path, seed: int | None = None):
     return _controller_for(sc, seed)
 
 
-__all__ = ["load_scenario", "builtin_scenarios", "simulate", "controller_for",
+__all__ = ["load_scenario", "builtin_scenarios", "simulate", "controller_for", "with_aero",
            "SimulationResult", "Scenario"]

@@ -82,9 +82,29 @@ class AeroLoads:
     qbar_Pa: float  # [Pa]
 
 
+@dataclass(frozen=True)
+class KernelAero:
+    """What the compiled loop evaluates (aero.models): ``code`` 0 (Eq. 1 arrays ``linear``)
+    or 1 (table arrays ``table``), and Eq. 1's linearisation point."""
+
+    code: int
+    linear: tuple[np.ndarray, ...]  # c0 (6,), cu (6, 4), calpha (6,), cbeta (6,)
+    table: tuple[np.ndarray, ...]  # u_grid, alpha_grid, beta_grid, base, delta
+    u0_deg: float = paper.U0_DEG
+    alpha0_deg: float = paper.ALPHA0_DEG
+
+
+def empty_table() -> tuple[np.ndarray, ...]:
+    """Placeholder table arrays for a model evaluated by Eq. 1."""
+    return (np.zeros(2), np.zeros(2), np.zeros(2), np.zeros((2, 2, 6)),
+            np.zeros((4, 2, 2, 2, 6)))
+
+
 class AeroModel:
-    """Shared Python face of the drogue aerodynamic models: ``coefficients`` (paper units) is
-    model-specific; ``loads`` turns them into SI forces and moments about the ball joint."""
+    """Shared Python face of the drogue aerodynamic models (the plug-in protocol of
+    :mod:`paradrogue.aero.models`): ``coefficients`` (paper units) is model-specific;
+    ``loads`` turns them into SI forces and moments about the ball joint; ``kernel_model``
+    packs a compiled evaluator (a subclass without one is tabulated)."""
 
     def coefficients(self, u_deg, alpha_deg: float, beta_deg: float) -> np.ndarray:
         raise NotImplementedError
@@ -132,6 +152,11 @@ class LinearAero(AeroModel):
         return tuple(np.ascontiguousarray(a, dtype=np.float64)
                      for a in (self.c0, self.cu, self.calpha, self.cbeta))
 
+    def kernel_model(self) -> KernelAero:
+        """Eq. 1 in the compiled loop (code 0)."""
+        return KernelAero(0, self.packed(), empty_table(), float(self.u0_deg),
+                          float(self.alpha0_deg))
+
 
 
 def trim_alpha_deg_estimate(aero: LinearAero, qbar_Pa: float, weight_moment_Nm: float) -> float:
@@ -142,5 +167,6 @@ def trim_alpha_deg_estimate(aero: LinearAero, qbar_Pa: float, weight_moment_Nm: 
     return aero.alpha0_deg - (weight_moment_Nm + k * aero.c0[4]) / (k * aero.calpha[4])
 
 
-__all__ = ["AeroModel", "LinearAero", "AeroLoads", "aero_coefficients", "aero_loads",
+__all__ = ["AeroModel", "LinearAero", "KernelAero", "empty_table", "AeroLoads",
+           "aero_coefficients", "aero_loads",
            "alpha_beta_from_air_velocity", "trim_alpha_deg_estimate"]

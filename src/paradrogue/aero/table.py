@@ -30,7 +30,7 @@ import numpy as np
 from .. import paper
 from ..errors import InputError, check_finite
 from ..units import DEG_RAD
-from .linear import AeroModel
+from .linear import AeroModel, KernelAero, LinearAero
 from .struts import check_separation_angles, strut_scale
 from .windtunnel import DEFAULT_SEED, MIRROR_SIGN, WindTunnelData, generate
 
@@ -183,6 +183,10 @@ class TableAero(AeroModel):
         ``table_loads`` (docs/interfaces.md)."""
         return tuple(np.ascontiguousarray(a, dtype=np.float64) for a in (
             self.u_grid_deg, self.alpha_grid_deg, self.beta_grid_deg, self.base, self.delta))
+
+    def kernel_model(self) -> KernelAero:
+        """The table lookup in the compiled loop (code 1); Eq. 1's arrays unused."""
+        return KernelAero(1, LinearAero.from_paper(2).packed(), self.packed())
 
     def coefficients(self, u_deg, alpha_deg: float, beta_deg: float) -> np.ndarray:
         """The six coefficients (paper units) at separation angles ``u_deg`` (4,) [deg]."""

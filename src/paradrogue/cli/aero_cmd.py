@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import click
 
 from ..errors import InputError, check_range
-from .common import atomic_path, echo_json
+from .common import atomic_path, echo_json, to_jsonable
 
 ANGLE_LIMIT_DEG = 45.0  # |alpha|, |beta| accepted by `aero` (the models are fits of 0..5, +/-10)
 UNITS = {"C_D": "ft^2", "C_Y": "ft^2", "C_L": "ft^2", "C_rm": "ft^3", "C_pm": "ft^3",
@@ -132,7 +134,11 @@ def wind_tunnel_data_command(out_path: str, seed: str | None) -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 @click.option("--keep-roll-bias", is_flag=True,
               help="Do not remove the rolling-moment bias before the fit.")
-def fit_command(data_file: str, as_json: bool, keep_roll_bias: bool) -> None:
+@click.option("--out", "out_path", type=click.Path(dir_okay=False), default=None,
+              help="Write the fit (JSON) here; use it in a scenario as "
+                   "[drogue] aero = \"fit:PATH\".")
+def fit_command(data_file: str, as_json: bool, keep_roll_bias: bool,
+                out_path: str | None) -> None:
     """Least-squares fit of the 42 parameters of Eq. 1 (Eqs. 2-7) to a wind-tunnel CSV."""
     from ..aero.fit import fit
     from ..aero.windtunnel import read_csv
@@ -147,7 +153,14 @@ def fit_command(data_file: str, as_json: bool, keep_roll_bias: bool) -> None:
         "drag_trim_sum_std_error_ft2": r.drag_trim_sum_std_error,
         "residuals": r.quality(),
         "condition_number": dict(zip(UNITS, r.cond.tolist(), strict=True)),
+        "u0_deg": r.u0_deg, "alpha0_deg": r.alpha0_deg,
     }
+    if out_path is not None:
+        import json
+
+        with atomic_path(out_path) as tmp:
+            Path(tmp).write_text(json.dumps(to_jsonable(payload), indent=2))
+        payload["written"] = str(out_path)
     if as_json:
         echo_json(payload)
         return
@@ -166,6 +179,8 @@ def fit_command(data_file: str, as_json: bool, keep_roll_bias: bool) -> None:
     for ax, q in r.quality().items():
         click.echo(f"  {ax:5s} {q['rms']:.4f} {UNITS[ax]}  {100 * q['rel_rms']:5.1f} %  "
                    f"{100 * q['rel_max']:5.1f} %")
+    if out_path is not None:
+        click.echo(f"wrote the fit to {out_path} (use: [drogue] aero = \"fit:{out_path}\")")
 
 
 COMMANDS = {"aero": aero_command, "wind-tunnel-data": wind_tunnel_data_command,

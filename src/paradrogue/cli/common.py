@@ -79,4 +79,5 @@ links_option = click.option(
     help="Rigid hose links (1 = the paper's two-bar pendulum).")
 aero_option = click.option(
     "--aero", type=str, default="linear", show_default=True,
-    help="Drogue aerodynamics: linear (Eq. 1) or table (Fig. 9).")
+    help="Drogue aerodynamics: linear (Eq. 1), table (Fig. 9), fit:PATH (the JSON of "
+         "`paradrogue fit DATA --out PATH`) or py:module:function (a model factory).")

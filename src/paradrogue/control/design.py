@@ -289,13 +289,14 @@ def paper_literal_model(drogue: FreeDrogue, b_f: float = 0.0, selection: str = "
 def design_model(airspeed_kias: float = paper.WIND_TUNNEL_KIAS, altitude_m: float = 0.0,
                  struts: int = 2, model: str = "free-drogue", u_trim_deg=None,
                  rigid_body: bool = False, aero_point_aft_m: float = 0.0, b_f: float = 0.0,
-                 selection: str = "corrected") -> DesignModel:
+                 selection: str = "corrected", aero: LinearAero | None = None) -> DesignModel:
     """The linear design model at a flight condition: ``model`` "free-drogue" (our
-    linearisation, default) or "paper-literal" (Eqs. 26-31)."""
+    linearisation, default) or "paper-literal" (Eqs. 26-31); ``aero`` an Eq. 1 model
+    (default: Tables 2-5 for ``struts``)."""
     if model not in MODELS:
         raise InputError("model", model, f"must be one of {MODELS}")
     d = FreeDrogue.at(airspeed_kias, altitude_m, struts, u_trim_deg, rigid_body,
-                      aero_point_aft_m)
+                      aero_point_aft_m, aero)
     if model == "paper-literal":
         return paper_literal_model(d, b_f, selection)
     return d.linearise()

@@ -7,11 +7,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from .. import paper
 from ..aero.linear import COEFF_TO_SI, LinearAero
+from ..aero.models import check_reference, kernel_aero, resolve_aero
 from ..atmosphere import flight_condition
 from ..control.actuators import ActuatorModel
 from ..errors import InputError, check_range
@@ -37,7 +39,8 @@ class PlantConfig:
     hose_aero: HoseAeroCoefficients = field(default_factory=HoseAeroCoefficients)
     hose_aero_on: bool = True
     struts: int = 2
-    aero_model: str = "linear"  # "linear" | "table" | "none"
+    # "linear" | "table" | "fit:PATH" | "none", or a model object (aero.models protocol)
+    aero_model: Any = "linear"
     aero_ref_body_m: tuple[float, float, float] = (0.0, 0.0, 0.0)  # relative-wind point
     joint: JointFriction = field(default_factory=JointFriction)
     actuators: ActuatorModel = field(default_factory=ActuatorModel.ideal)  # Eq. 22 chain
@@ -52,8 +55,13 @@ class PlantConfig:
     def __post_init__(self) -> None:
         if not isinstance(self.n_links, int) or not 1 <= self.n_links <= 200:
             raise InputError("hose.links", self.n_links, "must be an integer 1..200")
-        if self.aero_model not in AERO_MODELS:
-            raise InputError("drogue.aero", self.aero_model, "must be linear, table or none")
+        if isinstance(self.aero_model, str):
+            if self.aero_model != "none":
+                check_reference(self.aero_model)
+        elif not callable(getattr(self.aero_model, "coefficients", None)):
+            raise InputError("drogue.aero", type(self.aero_model).__name__,
+                             "an aero model needs a coefficients(u_deg, alpha_deg, beta_deg) "
+                             "method (paradrogue.aero.models)")
 
 
 @dataclass(frozen=True)
@@ -119,29 +127,24 @@ def build_plant(cfg: PlantConfig) -> PackedPlant:
     pp[chain.P_CDN] = cfg.hose_aero.cd_normal
     pp[chain.P_CFT] = cfg.hose_aero.cf_tangent
     pp[chain.P_HOSE_AERO] = 1.0 if cfg.hose_aero_on else 0.0
-    pp[chain.P_AERO] = AERO_MODELS[cfg.aero_model]
-    aero = LinearAero.from_paper(cfg.struts)
-    pp[chain.P_U0] = aero.u0_deg
-    pp[chain.P_ALPHA0] = aero.alpha0_deg
+    if isinstance(cfg.aero_model, str) and cfg.aero_model == "none":
+        ka = LinearAero.from_paper(cfg.struts).kernel_model()
+        pp[chain.P_AERO] = AERO_MODELS["none"]
+    else:
+        ka = kernel_aero(resolve_aero(cfg.aero_model, cfg.struts, cfg.table_aero))
+        pp[chain.P_AERO] = ka.code
+    if ka.code == 1 and not chain.table_available():
+        raise InputError("drogue.aero", "table", "paradrogue.aero.table is not available")
+    pp[chain.P_U0] = ka.u0_deg
+    pp[chain.P_ALPHA0] = ka.alpha0_deg
     pp[chain.P_TOSI:chain.P_TOSI + 6] = COEFF_TO_SI
     pp[chain.P_AREF:chain.P_AREF + 3] = np.asarray(cfg.aero_ref_body_m, float).reshape(3)
     pp[chain.P_FRICTION] = cfg.joint.code
     pp[chain.P_MS] = cfg.joint.static_limit_Nm
     pp[chain.P_MK] = cfg.joint.kinetic_Nm
     pp[chain.P_BF] = cfg.joint.b_f_Nms_rad
-    if cfg.aero_model == "table":
-        if not chain.table_available():
-            raise InputError("drogue.aero", "table", "paradrogue.aero.table is not available")
-        if cfg.table_aero is None:
-            from ..aero import table as _table  # noqa: PLC0415
-
-            tab = _table.TableAero.default(cfg.struts)
-        else:
-            tab = cfg.table_aero
-        table_arrays = tuple(np.ascontiguousarray(a, dtype=np.float64) for a in tab.packed())
-    else:
-        table_arrays = (np.zeros(2), np.zeros(2), np.zeros(2), np.zeros((2, 2, 6)),
-                        np.zeros((4, 2, 2, 2, 6)))
+    table_arrays = tuple(np.ascontiguousarray(a, dtype=np.float64) for a in ka.table)
+    linear_arrays = tuple(np.ascontiguousarray(a, dtype=np.float64) for a in ka.linear)
     ap = np.zeros(chain.A_SIZE)
     if not isinstance(cfg.actuators, ActuatorModel):
         raise InputError("actuators", type(cfg.actuators).__name__,
@@ -161,7 +164,7 @@ def build_plant(cfg: PlantConfig) -> PackedPlant:
         if fbp[0] != 0.0 and not forebody_available():
             raise InputError("forebody", "enabled",
                              "paradrogue.disturbances.forebody is not available")
-    return PackedPlant(cfg, StateLayout(n), pp, ap, (*aero.packed(), *table_arrays), wp, gust,
+    return PackedPlant(cfg, StateLayout(n), pp, ap, (*linear_arrays, *table_arrays), wp, gust,
                        fbp, fc.true_airspeed_mps, fc.density_kgpm3, fc.qbar_Pa, L)
 
 

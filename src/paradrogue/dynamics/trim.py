@@ -40,7 +40,8 @@ from typing import Any
 import numpy as np
 
 from .. import paper
-from ..aero.linear import COEFF_TO_SI, LinearAero, aero_loads, alpha_beta_from_air_velocity
+from ..aero.linear import COEFF_TO_SI, aero_loads, alpha_beta_from_air_velocity
+from ..aero.models import aero_name, kernel_aero, resolve_aero
 from ..aero.struts import check_separation_angles, strut_scale
 from ..atmosphere import flight_condition
 from ..errors import InputError, ParadrogueError, check_finite, check_range
@@ -153,43 +154,45 @@ class StaticState:
 # drogue aerodynamics: one callable (qbar, u, alpha, beta) -> (force_body, moment_body)
 # ---------------------------------------------------------------------------------------
 def make_aero(aero: Any = "linear", struts: int = 2) -> tuple[str, Any]:
-    """(name, model) for ``aero`` = "linear", "table" or a model object with
-    ``loads(qbar_Pa, u_deg, alpha_deg, beta_deg)`` returning body force and moment."""
+    """(name, model) for ``aero`` = "linear", "table", "fit:PATH" or a model object with
+    ``coefficients(u_deg, alpha_deg, beta_deg)`` (the protocol of :mod:`paradrogue.aero.models`)."""
     if isinstance(aero, str):
-        if aero == "linear":
-            return "linear", LinearAero.from_paper(struts)
-        if aero == "table":
-            strut_scale(struts)
-            from ..aero.table import TableAero  # helper module (the table-lookup model)
-
-            return "table", TableAero.default(struts)
-        raise InputError("aero", aero, "must be 'linear' or 'table'")
-    if not hasattr(aero, "loads"):
-        raise InputError("aero", type(aero).__name__, "needs a loads(qbar, u, alpha, beta) method")
-    return type(aero).__name__, aero
+        try:
+            return aero, resolve_aero(aero, struts)
+        except InputError as exc:  # name this function's parameter
+            if exc.field != "drogue.aero":
+                raise
+            raise InputError("aero", aero, exc.why) from None
+    if hasattr(aero, "coefficients") or hasattr(aero, "loads"):
+        return aero_name(aero), aero
+    raise InputError("aero", type(aero).__name__, "needs a coefficients(u_deg, alpha_deg, "
+                     "beta_deg) method (paradrogue.aero.models)")
 
 
 def _aero_evaluator(model: Any):
-    if isinstance(model, LinearAero):
-        c0, cu, ca, cb = model.packed()
-        u0, a0 = float(model.u0_deg), float(model.alpha0_deg)
+    """(qbar, u, alpha, beta) -> (force_body_N, moment_body_Nm) through the model's compiled
+    evaluator (aero.models.kernel_aero), or its own ``loads`` if it has no coefficients."""
+    if callable(getattr(model, "coefficients", None)):
+        ka = kernel_aero(model, "aero")
         out = np.empty(6)
+        if ka.code == 0:
+            c0, cu, ca, cb = ka.linear
+            u0, a0 = float(ka.u0_deg), float(ka.alpha0_deg)
 
-        def f(qbar, u, alpha_rad, beta_rad):
-            aero_loads(c0, cu, ca, cb, u, u0, a0, alpha_rad, beta_rad, qbar, COEFF_TO_SI, out)
-            return out[:3].copy(), out[3:].copy()
+            def f(qbar, u, alpha_rad, beta_rad):
+                aero_loads(c0, cu, ca, cb, u, u0, a0, alpha_rad, beta_rad, qbar, COEFF_TO_SI,
+                           out)
+                return out[:3].copy(), out[3:].copy()
 
-        return f
-    if type(model).__name__ == "TableAero" and hasattr(model, "packed"):
+            return f
         from ..aero.table import table_loads
 
-        ug, ag, bg, base, delta = model.packed()
-        out_t = np.empty(6)
+        ug, ag, bg, base, delta = ka.table
 
         def t(qbar, u, alpha_rad, beta_rad):
             table_loads(ug, ag, bg, base, delta, u, alpha_rad, beta_rad, qbar, COEFF_TO_SI,
-                        out_t)
-            return out_t[:3].copy(), out_t[3:].copy()
+                        out)
+            return out[:3].copy(), out[3:].copy()
 
         return t
 

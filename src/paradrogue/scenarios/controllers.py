@@ -4,49 +4,14 @@ prepared scenario hands to ``reset``."""
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 import math
-import sys
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..errors import InputError
+from ..plugins import load_callable as load_factory
 from ..protocols import ControllerContext
-
-
-def load_factory(ref: str, field: str = "controller.factory"):
-    """The callable named by ``"module:function"`` or ``"path/to/file.py:function"``."""
-    if not isinstance(ref, str) or ":" not in ref:
-        raise InputError(field, ref, "must be 'module:function' or 'path.py:function'")
-    mod_name, _, attr = ref.rpartition(":")
-    if not mod_name or not attr:
-        raise InputError(field, ref, "must be 'module:function' or 'path.py:function'")
-    try:
-        if mod_name.endswith(".py"):
-            path = Path(mod_name)
-            if not path.is_file():
-                raise InputError(field, ref, f"no such file {mod_name}")
-            name = f"_paradrogue_user_{abs(hash(str(path.resolve())))}"
-            mod = sys.modules.get(name)
-            if mod is None:
-                spec = importlib.util.spec_from_file_location(name, path)
-                mod = importlib.util.module_from_spec(spec)
-                sys.modules[name] = mod
-                spec.loader.exec_module(mod)
-        else:
-            mod = importlib.import_module(mod_name)
-    except InputError:
-        raise
-    except Exception as exc:  # an import error of the user's module: name it
-        raise InputError(field, ref, f"could not import {mod_name} "
-                         f"({type(exc).__name__}: {exc})") from exc
-    fn = getattr(mod, attr, None)
-    if not callable(fn):
-        raise InputError(field, ref, f"{mod_name} has no callable {attr}")
-    return fn
 
 
 def make_controller(ref: str, field: str = "controller.factory"):

@@ -180,10 +180,16 @@ def _design_lag(design: str, tau_s: float, rate: float) -> ActuatorModel:
 @lru_cache(maxsize=64)
 def _regulator(design: str, method: str, kias: float, alt_m: float, struts: int,
                tau_s: float, rate: float, q_diag: tuple | None, r_diag: tuple | None,
-               lag: bool, q_actuator: float, period_s: float):
+               lag: bool, q_actuator: float, period_s: float, aero: str = "linear"):
+    from ..aero.linear import LinearAero
+    from ..aero.models import resolve_aero
     from ..control.design import design_model, design_regulator
 
-    model = design_model(kias, alt_m, struts)
+    # the free-drogue design linearises Eq. 1: the scenario's own Eq. 1 model (Tables 2-5,
+    # or a fit); a non-linear model (table lookup) keeps Tables 2-5 (docs/control.md)
+    am = resolve_aero(aero, struts)
+    model = design_model(kias, alt_m, struts,
+                         aero=am if isinstance(am, LinearAero) and aero != "linear" else None)
     act = None
     if design == "lqr-paper-lag" or (design == "lqr-custom" and lag):
         act = _design_lag(design, tau_s, rate)
@@ -236,7 +242,7 @@ def regulator_for(sc: Scenario, design_actuator: ActuatorModel):
                       sc.drogue.struts, design_actuator.tau_s, design_actuator.rate_max_deg_s,
                       None if c.q_diag is None else tuple(c.q_diag),
                       None if c.r_diag is None else tuple(c.r_diag), c.lag, c.q_actuator,
-                      c.period_s)
+                      c.period_s, sc.drogue.aero)
 
 
 def gust_series_for(sc: Scenario, seed: int, scale: float = 1.0, intensity: str | None = None):

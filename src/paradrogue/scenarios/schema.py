@@ -18,7 +18,14 @@ import tomllib
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from .. import paper
 from ..aero.struts import U_MAX_DEG, U_MIN_DEG
@@ -55,11 +62,24 @@ class Drogue(_Section):
     """Drogue configuration."""
 
     struts: Literal[1, 2, 3] = 2
-    aero: Literal["linear", "table"] = "linear"
+    # "linear" (Eq. 1, Tables 2-5), "table" (table lookup, Fig. 9) or "fit:PATH" (the JSON of
+    # `paradrogue fit DATA --out PATH`: the 42 fitted parameters); aero.models
+    aero: str = "linear"
     # where the relative wind (alpha, beta) is evaluated: the ball joint (default; where the
     # tables' moments and the controller's measurements are referenced) or the drogue c.g.,
     # as the paper's Eq. 21 does (docs/dynamics.md, "Relative-wind point")
     relative_wind_point: Literal["joint", "cg"] = "joint"
+
+
+    @field_validator("aero")
+    @classmethod
+    def _aero_ref(cls, v: str) -> str:
+        from ..aero.models import check_reference
+
+        try:
+            return check_reference(v)
+        except InputError as exc:
+            raise ValueError(exc.why) from None
 
 
 class Joint(_Section):
