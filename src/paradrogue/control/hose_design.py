@@ -203,6 +203,7 @@ class HoseRegulator:
     integral: bool
     actuator: ActuatorModel | None
     weights: HoseWeights
+    K_ff: np.ndarray | None = None  # (4, 8) gust feed-forward part of K (lqr-ff), or None
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -287,4 +288,233 @@ def catenary_state(plant: PackedPlant, link_quat, drogue_quat, u_deg=None) -> np
 
 __all__ = ["HoseLinearModel", "HoseWeights", "HoseRegulator", "linearise_hose",
            "design_hose_regulator", "full_state", "catenary_state", "HOSE_STATE_NAMES",
-           "HOSE_STATE_UNITS", "POSITION_TOLERANCE_M", "TRAVEL_BELOW_HOLE9_DEG", "U_MAX_DEG"]
+           "HOSE_STATE_UNITS", "POSITION_TOLERANCE_M", "TRAVEL_BELOW_HOLE9_DEG", "U_MAX_DEG",
+           "HoseGustModel", "linearise_gust", "gust_feedforward_gain", "gust_estimate_gain",
+           "design_hose_ff"]
+
+
+# ---------------------------------------------------------------- gust feed-forward (lqr-ff)
+@dataclass(frozen=True)
+class HoseGustModel:
+    """The gust's entry into the hose linearisation: a constant air-mass velocity
+    ``g`` [m/s] (tanker NED; columns N, E, D) at the drogue (and, ``on_hose``, the hose),
+
+        x_h_dot = A x_h + B (u - u_trim) + Bg g,     z = C x_h + D (u - u_trim) + G g.
+
+    ``Bg`` (4, 3) rows 2:4 the w_dot rows, ``G`` (8, 3) the measurement rows (alpha, beta
+    carry the gust; the joint position and velocity do not)."""
+
+    Bg: np.ndarray  # (4, 3) per m/s
+    G: np.ndarray  # (8, 3) per m/s
+    on_hose: bool
+
+    @property
+    def G_ab(self) -> np.ndarray:
+        """alpha, beta per east, down gust (2, 2): the estimator inverts it."""
+        return self.G[4:6, 1:3]
+
+
+def _with_constant_gust(plant: PackedPlant, g_ned_mps, on_hose: bool) -> PackedPlant:
+    """``plant`` with a constant uniform gust ``g_ned_mps`` (kernel gust path, mode 1)."""
+    from dataclasses import replace
+
+    from ..dynamics.wind import W_STEADY, W_VTAS, pack_wind
+
+    class _Const:  # a two-sample constant series (GustSeries interface: t_s, gust_ned_mps)
+        t_s = np.array([-1.0e3, 1.0e3])
+        gust_ned_mps = np.tile(np.asarray(g_ned_mps, float).reshape(1, 3), (2, 1))
+
+    wp, gust = pack_wind(plant.wp[W_VTAS], plant.wp[W_STEADY:W_STEADY + 3], _Const, 1,
+                         on_hose)
+    return replace(plant, wp=wp, gust=gust)
+
+
+def linearise_gust(model: HoseLinearModel, on_hose: bool = False,
+                   step_mps: float = 1e-3) -> HoseGustModel:
+    """Central differences of w_dot and z w.r.t. a uniform gust at the equilibrium of
+    ``model`` (the plant's own gust path, ``dynamics.wind``), at the drogue only (the
+    builtin scenarios' ``apply_to = "drogue"``, the paper's Sec. IV) or, ``on_hose``, on the
+    hose too. The state and the struts stay at the equilibrium."""
+    h = check_positive("linearise_gust.step_mps", step_mps, "m/s")
+    x = model.x_eq
+    u0 = model.u_trim_deg
+    Bg = np.zeros((4, 3))
+    G = np.zeros((8, 3))
+    for j in range(3):
+        g = np.zeros(3)
+        g[j] = h
+        wp, zp = _outputs(_with_constant_gust(model.plant, g, on_hose), x, u0,
+                          model.joint_eq_ned_m, model.alpha_eq_rad)
+        wm, zm = _outputs(_with_constant_gust(model.plant, -g, on_hose), x, u0,
+                          model.joint_eq_ned_m, model.alpha_eq_rad)
+        Bg[2:4, j] = (wp - wm) / (2 * h)
+        G[:, j] = (zp - zm) / (2 * h)
+    return HoseGustModel(Bg, G, bool(on_hose))
+
+
+def gust_estimate_gain(model: HoseLinearModel, gust: HoseGustModel) -> np.ndarray:
+    """E (2, 8): the east, down gust estimate ``g_est = E z[0:8]`` [m/s].
+
+    The measured alpha, beta minus their kinematic part (the linear model's alpha, beta at
+    the link state x_h = C_pv^-1 z[0:4]; D's alpha, beta rows are zero for the stuck drogue:
+    the struts do not enter alpha, beta at a given state), mapped through G_ab^-1. The
+    longitudinal gust barely moves alpha, beta and is not estimated."""
+    S = np.zeros((2, 8))
+    S[:, 4:6] = np.eye(2)
+    S[:, 0:4] = -model.C[4:6] @ np.linalg.inv(model.C_pv)
+    return np.linalg.solve(gust.G_ab, S)
+
+
+def gust_feedforward_gain(model: HoseLinearModel, gust: HoseGustModel) -> np.ndarray:
+    """K_ff (4, 8) with ``u_ff = -K_ff z[0:8]``: the estimated gust's generalised force
+    cancelled through the pseudo-inverse of the control matrix,
+    u_ff = -pinv(B_w) Bg_w g_est (B_w, Bg_w the w_dot rows of B and Bg; B_w has rank 2, so
+    B_w u_ff = -Bg_w g_est exactly in the linear model, with the minimum-norm u_ff)."""
+    Bw = model.B[2:4]
+    return np.linalg.pinv(Bw) @ gust.Bg[2:4, 1:3] @ gust_estimate_gain(model, gust)
+
+
+def design_hose_ff(model: HoseLinearModel, integral: bool = True,
+                   actuator: ActuatorModel | None = None, weights: HoseWeights | None = None,
+                   control_period_s: float = 0.1, gust_on_hose: bool = False) -> HoseRegulator:
+    """The lqr-ff law: the hose regulator (:func:`design_hose_regulator`) plus the gust
+    feed-forward on z[0:8], K = K_fb + [K_ff, 0] (``HoseRegulator.K_ff``), so that the loop
+    is the existing u_cmd = u_trim - K z."""
+    from dataclasses import replace
+
+    reg = design_hose_regulator(model, integral, actuator, weights, control_period_s)
+    kff = gust_feedforward_gain(model, linearise_gust(model, gust_on_hose))
+    K = reg.K.copy()
+    K[:, 0:8] += kff
+    return replace(reg, K=K, K_ff=kff)
+
+
+# ---------------------------------------------------------------- position weight rule (lqr-ff)
+FF_POSITION_FLOOR_M = 0.005  # the heaviest position weight the rule considers (1/10 of 5 cm)
+FF_LEAD_SIGMAS = 2.0  # the predicted lead's 2-sigma must stay within tau rate_max
+
+
+def _sampled_closed_loop(reg: HoseRegulator, gust: HoseGustModel, control_period_s: float
+                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(Phi_cl, Gam_g, L_x, L_g) of the linear sampled loop with the gust held over a period:
+    X_{k+1} = Phi_cl X_k + Gam_g g_k, lead v_k = u_cmd - u_act = L_x X_k + L_g g_k, with
+    X = [x_h, (int e), (u_act - u_trim)] and the law u_cmd = u_trim - K z of the kernel."""
+    m = reg.model
+    n_i = 2 if reg.integral else 0
+    lagged = reg.actuator is not None
+    n_a = 4 if lagged else 0
+    n = 4 + n_i + n_a
+    A = np.zeros((n, n))
+    A[:4, :4] = m.A
+    Bu = np.zeros((n, 4))
+    Bgc = np.zeros((n, 3))
+    Bgc[:4] = gust.Bg
+    if n_i:
+        A[4:6, :4] = m.C_pv[0:2]
+    if lagged:  # u_act - u_trim drives the plant; the lag u_act_dot = (u_cmd - u_act) / tau
+        A[:4, 4 + n_i:] = m.B
+        A[4 + n_i:, 4 + n_i:] = -np.eye(4) / reg.actuator.tau_s
+        Bu[4 + n_i:] = np.eye(4) / reg.actuator.tau_s
+    else:
+        Bu[:4] = m.B
+    M = np.zeros((n + 7, n + 7))
+    M[:n, :n] = A
+    M[:n, n:n + 4] = Bu
+    M[:n, n + 4:] = Bgc
+    E = sla_expm(M * control_period_s)
+    phi, gam, gam_g = E[:n, :n], E[:n, n:n + 4], E[:n, n + 4:]
+    nz = reg.K.shape[1]
+    Cz = np.zeros((nz, n))  # z = Cz X + Gz g (kernel order: z8, u_act - u_trim, integrals)
+    Gz = np.zeros((nz, 3))
+    Cz[:8, :4] = m.C
+    Gz[:8] = gust.G
+    if lagged:
+        Cz[8:12, 4 + n_i:] = np.eye(4)
+    if n_i:
+        Cz[nz - 2:, 4:6] = np.eye(2)
+    Kx, Kg = reg.K @ Cz, reg.K @ Gz  # u_cmd - u_trim = -Kx X - Kg g
+    Lx, Lg = -Kx, -Kg
+    if lagged:
+        Lx = Lx.copy()
+        Lx[:, 4 + n_i:] -= np.eye(4)
+    return phi - gam @ Kx, gam_g - gam @ Kg, Lx, Lg
+
+
+def sla_expm(M: np.ndarray) -> np.ndarray:
+    import scipy.linalg as sla
+
+    return sla.expm(M)
+
+
+def predicted_lead_rms_deg(reg: HoseRegulator, gust: HoseGustModel, sigma_mps, time_s,
+                           control_period_s: float = 0.1) -> np.ndarray:
+    """RMS lead u_cmd - u_act [deg] per actuator (4,) of the linear sampled loop driven by a
+    first-order Gauss-Markov gust (per NED axis: ``sigma_mps``, correlation time ``time_s``,
+    e.g. the Dryden L / V_tas); ``inf`` if the linear loop is unstable."""
+    import scipy.linalg as sla
+
+    phi, gam_g, lx, lg = _sampled_closed_loop(reg, gust, control_period_s)
+    if np.abs(np.linalg.eigvals(phi)).max() >= 1.0:
+        return np.full(4, np.inf)
+    n = phi.shape[0]
+    a = np.exp(-control_period_s / np.asarray(time_s, float).reshape(3))
+    s2 = np.asarray(sigma_mps, float).reshape(3) ** 2
+    F = np.zeros((n + 3, n + 3))
+    F[:n, :n] = phi
+    F[:n, n:] = gam_g
+    F[n:, n:] = np.diag(a)
+    W = np.zeros((n + 3, n + 3))
+    W[n:, n:] = np.diag(s2 * (1.0 - a**2))
+    P = sla.solve_discrete_lyapunov(F, W)
+    L = np.hstack([lx, lg])
+    return np.sqrt(np.clip(np.diag(L @ P @ L.T), 0.0, None))
+
+
+def ff_position_tolerance_m(model: HoseLinearModel, integral: bool,
+                            actuator: ActuatorModel | None, gust_sigma_mps, gust_time_s,
+                            control_period_s: float = 0.1, gust_on_hose: bool = False,
+                            floor_m: float = FF_POSITION_FLOOR_M) -> float:
+    """The lqr-ff position weight rule: the smallest Bryson position tolerance p in
+    [``floor_m``, 5 cm] (the heaviest weight 1 / p^2) for which
+
+    (a) every closed-loop pole is within half the Nyquist frequency, |s| <= pi / (2 T);
+    (b) lagged actuators: the predicted lead's 2-sigma under the scenario's gusts
+        (:func:`predicted_lead_rms_deg`) stays within tau rate_max, the lag's linear range
+        (the rate limit binds rarely, so the design model holds);
+    (c) lagged actuators: at the design's joint velocity scale (``velocity_scale_mps``,
+        0.25 m/s) the position feedback alone asks for at most the rate limit,
+        max |K_pos| v_s <= rate_max (a faster position loop cycles on the rate limit).
+
+    Bisection on log p (both margins shrink monotonically as the weight grows); 5 cm (the
+    hose design's tolerance) if even that violates them."""
+    gust = linearise_gust(model, gust_on_hose)
+    lagged = actuator is not None and not actuator.is_ideal
+    w_nyq = math.pi / (2.0 * control_period_s)
+
+    def ok(p: float) -> bool:
+        reg = design_hose_ff(model, integral, actuator, HoseWeights(position_m=p),
+                             control_period_s, gust_on_hose)
+        if np.abs(reg.closed_loop_eigenvalues_s()).max() > w_nyq:
+            return False
+        if not lagged:
+            return True
+        if reg.position_gain_deg_per_m() * reg.weights.velocity_scale_mps > \
+                actuator.rate_max_deg_s:
+            return False
+        lim = actuator.tau_s * actuator.rate_max_deg_s
+        rms = predicted_lead_rms_deg(reg, gust, gust_sigma_mps, gust_time_s, control_period_s)
+        return bool(FF_LEAD_SIGMAS * rms.max() <= lim)
+
+    hi = POSITION_TOLERANCE_M
+    lo = float(floor_m)
+    if ok(lo):
+        return lo
+    if not ok(hi):
+        return hi
+    for _ in range(12):  # |log(hi / lo)| / 2^12: 0.06 % of p
+        mid = math.sqrt(lo * hi)
+        if ok(mid):
+            hi = mid
+        else:
+            lo = mid
+    return hi

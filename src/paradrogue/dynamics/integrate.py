@@ -114,7 +114,7 @@ def _normalize_quats(x, n):
 @nb.njit(cache=True)
 def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_ref,
                alpha_ref, ke_max, rec_every, plant, w, t_out, x_out, uc_out, mode_out, d_out,
-               status, s_int, s_gain, s_pos, s_vel, s_ctl, y_hist, z_out):
+               status, s_int, s_gain, s_pos, s_vel, s_ctl, y_hist, z_out, lead_lim=0.0):
     """Integrate ``n_steps`` from state ``x`` (modified in place). Records every
     ``rec_every`` steps and at the end. ``status`` = [code, step, channel]: code 0 ok,
     1 non-finite state, 2 runaway rate, 3 runaway kinetic energy.
@@ -124,7 +124,11 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
     ``s_gain`` (2 axes, 2, 2) the steady-state gain, ``s_pos`` / ``s_vel`` (n_s, 2) the
     position / velocity errors per sensor sample, ``s_ctl`` (n_c, 4) the alpha, beta, q, r
     errors per control sample, ``y_hist`` (n_s, 4) work. ``z_out`` (nrec, 8) records the
-    first 8 entries of the controller's z (held between samples)."""
+    first 8 entries of the controller's z (held between samples).
+
+    ``lead_lim`` [deg] > 0 (``ControllerSpec.lead_limit_deg``): the command's lead over the
+    actuator is clipped, ``|u_cmd - u_act| <= lead_lim``, and a binding lead clip freezes the
+    integrals like the travel clip; 0 = none (the paths above unchanged)."""
     pp = plant[0]
     ap = plant[1]
     n = int(pp[chain.P_N])
@@ -239,9 +243,12 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
                 s_ = u_trim[j]
                 for k in range(nz):
                     s_ -= K[j, k] * z[k]
-                if s_ < umin or s_ > umax:
+                lo, hi = umin, umax
+                if lead_lim > 0.0:  # rate-aware: lead over the actuator within the limit
+                    lo, hi = max(umin, x[iu + j] - lead_lim), min(umax, x[iu + j] + lead_lim)
+                if s_ < lo or s_ > hi:
                     sat = 1
-                ucmd[j] = min(umax, max(umin, s_))
+                ucmd[j] = min(hi, max(lo, s_))
             if n_int == 2:
                 if sat == 0:
                     ie_e = z[nzl]
@@ -253,7 +260,11 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
                         s_ = u_trim[j]
                         for k in range(nz):
                             s_ -= K[j, k] * z[k]
-                        ucmd[j] = min(umax, max(umin, s_))
+                        lo, hi = umin, umax
+                        if lead_lim > 0.0:
+                            lo = max(umin, x[iu + j] - lead_lim)
+                            hi = min(umax, x[iu + j] + lead_lim)
+                        ucmd[j] = min(hi, max(lo, s_))
             if tau <= 0.0:
                 for j in range(4):
                     x[iu + j] = ucmd[j]
@@ -366,6 +377,10 @@ class ControllerSpec:
     # beyond the paper: realistic sensors and the steady-state filter (estimation.sensors.
     # LoopSensors); None = perfect measurements (the paper's assumption, Sec. IV)
     sensors: object | None = None
+    # beyond the paper (design = "lqr-ff-lag"): the command's lead over the actuator clipped
+    # to |u_cmd - u_act| <= lead_limit_deg (tau rate_max keeps the lag below its rate limit),
+    # a binding clip freezing the integrals; None = no lead clip (the paths above unchanged)
+    lead_limit_deg: float | None = None
 
 
 @lru_cache(maxsize=64)
@@ -425,6 +440,7 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
     if controller is None:
         K = np.zeros((4, 8))
         ctrl_on, n_ctrl = 0, 1
+        lead_lim = 0.0
         u_trim = np.full(4, U0_DEG)
         r_ref = np.zeros(3)
         alpha_ref = 0.0
@@ -440,6 +456,12 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
                              f"must be a multiple of dt_s = {dt}")
         u_trim = np.asarray(controller.u_trim_deg, float).reshape(4)
         r_ref = np.asarray(controller.r_ref_ned_m, float).reshape(3)
+        lead_lim = 0.0
+        if controller.lead_limit_deg is not None:
+            lead_lim = float(controller.lead_limit_deg)
+            if not (math.isfinite(lead_lim) and lead_lim > 0.0):
+                raise InputError("controller.lead_limit_deg", controller.lead_limit_deg,
+                                 "must be a finite lead > 0 deg (None for no lead clip)")
         if controller.alpha_ref_rad is None:
             c = plant.config
             alpha_ref = design_alpha_trim_rad(float(c.airspeed_kias), float(c.altitude_m),
@@ -473,7 +495,7 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
                     r_ref, float(alpha_ref), float(ke_max_J), rec, _kernel_args(plant), w,
                     t_out, x_out, uc_out,
                     mode_out, d_out, status, sens["ints"], sens["gain"], sens["position_m"],
-                    sens["velocity_mps"], sens["control"], y_hist, z_out)
+                    sens["velocity_mps"], sens["control"], y_hist, z_out, lead_lim)
     if status[0] != 0:
         t_fail = t0_s + status[1] * dt
         name = lay.state_names[status[2]] if status[2] >= 0 else "?"

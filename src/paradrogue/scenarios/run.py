@@ -30,7 +30,7 @@ from ..mass import drogue_mass_properties
 from ..paper import U0_DEG
 from ..results import SimulationResult, from_raw_run
 from ..units import FT_M, IN_M, LBF_N
-from .schema import Scenario, load_scenario, scenario_from_dict
+from .schema import HOSE_DESIGNS, Scenario, load_scenario, scenario_from_dict
 
 BUILTIN_DIR = Path(__file__).parent / "builtin"
 GUST_MODES = {"uniform": 1, "frozen": 2}
@@ -193,15 +193,24 @@ def _regulator(design: str, method: str, kias: float, alt_m: float, struts: int,
 @lru_cache(maxsize=32)
 def _hose_regulator(design: str, kias: float, alt_m: float, links: int, struts: int,
                     aero: str, full: bool, cdn: float, cft: float, wind: tuple, joint: tuple,
-                    tau_s: float, rate: float, integral: bool, period_s: float):
-    from ..control.hose_design import catenary_state, design_hose_regulator, linearise_hose
+                    tau_s: float, rate: float, integral: bool, period_s: float,
+                    gust_on_hose: bool = False, gust_sigma_mps: tuple = (0.0, 0.0, 0.0),
+                    gust_time_s: tuple = (1.0, 1.0, 1.0)):
+    from ..control.hose_design import (
+        catenary_state,
+        design_hose_ff,
+        HoseWeights,
+        design_hose_regulator,
+        ff_position_tolerance_m,
+        linearise_hose,
+    )
     from ..dynamics.trim import static_equilibrium
 
     if links != 1:
         raise InputError("hose.links", links, f"design '{design}' linearises the N = 1 "
                          "hose-drogue (one link with the stuck drogue)")
     act = None
-    if design == "lqr-hose-lag":
+    if design in ("lqr-hose-lag", "lqr-ff-lag"):
         act = _design_lag(design, tau_s, rate)
     u0 = np.full(4, U0_DEG)
     st = _static_cached(tuple(u0), kias, alt_m, links, struts, aero, full, cdn, cft, wind,
@@ -212,13 +221,43 @@ def _hose_regulator(design: str, kias: float, alt_m: float, links: int, struts: 
                       steady_wind_ned_mps=wind)
     plant = build_plant(cfg)
     model = linearise_hose(plant, catenary_state(plant, st.link_quat, st.drogue_quat, u0), u0)
+    if design.startswith("lqr-ff"):  # position weight by the rule of ff_position_tolerance_m
+        p = ff_position_tolerance_m(model, integral, act, gust_sigma_mps, gust_time_s,
+                                    period_s, gust_on_hose)
+        return design_hose_ff(model, integral, act, HoseWeights(position_m=p), period_s,
+                              gust_on_hose)
     return design_hose_regulator(model, integral, act, control_period_s=period_s)
+
+
+def _design_gusts(sc: Scenario) -> tuple[tuple, tuple]:
+    """(sigma [m/s], correlation time L / V_tas [s]) per NED axis of the scenario's Dryden
+    turbulence (scaled), the disturbance the lqr-ff position rule designs for; zero sigma
+    for intensity "none"."""
+    t = sc.turbulence
+    if t.intensity == "none":
+        return (0.0, 0.0, 0.0), (1.0, 1.0, 1.0)
+    from ..atmosphere import flight_condition
+    from ..disturbances.dryden import dryden_parameters
+
+    v = flight_condition(sc.flight.airspeed_kias, sc.flight.altitude_m).true_airspeed_mps
+    p = dryden_parameters(t.intensity, t.spec, altitude_m=max(sc.flight.altitude_ft, 10.0)
+                          * FT_M, airspeed_tas_mps=v)
+    return (tuple(float(s) * t.scale for s in p.sigma_mps),
+            tuple(float(L) / v for L in p.scale_length_m))
+
+
+def lead_limit_deg(act: ActuatorModel, period_s: float) -> float:
+    """lqr-ff-lag's clip of the command's lead over the actuator [deg]: the lag's linear
+    range tau rate_max plus what the rate limit covers in one control period, rate_max T
+    (a larger lead cannot be followed before the next sample; a clip at tau rate_max alone
+    would slow the actuator below its rate limit, docs/closed_loop.md)."""
+    return float(act.rate_max_deg_s * (act.tau_s + period_s))
 
 
 def regulator_for(sc: Scenario, design_actuator: ActuatorModel):
     """The LQR of ``[controller]`` designed at the scenario's flight condition (hole 9)."""
     c = sc.controller
-    if c.design.startswith("lqr-hose"):
+    if c.design.startswith(HOSE_DESIGNS):
         j = sc.joint
         return _hose_regulator(
             c.design, sc.flight.airspeed_kias, sc.flight.altitude_m, sc.hose.links,
@@ -227,7 +266,8 @@ def regulator_for(sc: Scenario, design_actuator: ActuatorModel):
             (j.model, j.mu_static, j.mu_kinetic, j.ball_radius_in * IN_M,
              j.preload_lbf * LBF_N, j.b_f_Nms_rad), design_actuator.tau_s,
             design_actuator.rate_max_deg_s,
-            True if c.integral_action is None else bool(c.integral_action), c.period_s)
+            True if c.integral_action is None else bool(c.integral_action), c.period_s,
+            sc.turbulence.apply_to == "hose-and-drogue", *_design_gusts(sc))
     return _regulator(c.design, c.method, sc.flight.airspeed_kias, sc.flight.altitude_m,
                       sc.drogue.struts, design_actuator.tau_s, design_actuator.rate_max_deg_s,
                       None if c.q_diag is None else tuple(c.q_diag),
@@ -430,13 +470,17 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
             alpha_ref = math.radians(c.alpha_ref_deg)
         elif c.reference_offset_east_m or c.reference_offset_down_m:
             alpha_ref = math.radians(st_ref.alpha_deg)  # the steady state's own alpha
-        elif c.design.startswith("lqr-hose"):
-            alpha_ref = reg.model.alpha_eq_rad  # no gain on alpha: only the joint is fed back
+        elif c.design.startswith(HOSE_DESIGNS):
+            # lqr-hose: no gain on alpha; lqr-ff: the gust estimate needs the model's alpha
+            alpha_ref = reg.model.alpha_eq_rad
         else:
             alpha_ref = reg.model.alpha_trim_rad
         if ctrl_on:
+            lead = None  # lqr-ff-lag: the lead the actuator can follow within one period
+            if c.design == "lqr-ff-lag":
+                lead = lead_limit_deg(design_act, c.period_s)
             spec = ControllerSpec(reg.K, u_trim, ref, c.period_s, alpha_ref,
-                                  sensors_for(sc, seed))
+                                  sensors_for(sc, seed), lead)
     return Prepared(sc, plant, x0, np.asarray(u_trim, float), cat, "trim.static_equilibrium",
                     ref, spec, reg, np.asarray(u_trim, float), plant_act, seed, gusts, fb)
 

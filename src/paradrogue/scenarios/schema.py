@@ -195,6 +195,9 @@ class Forebody(_Section):
     t_begin_s: float = Field(0.0, ge=0.0, le=3600.0)
 
 
+HOSE_DESIGNS = ("lqr-hose", "lqr-ff")  # prefixes of the designs on the hose linearisation
+
+
 class Controller(_Section):
     """The station-keeping regulator (Sec. III.C, Eqs. 23-33), sampled at ``period_s`` with
     a zero-order hold. ``design``:
@@ -210,6 +213,13 @@ class Controller(_Section):
       joint position and velocity, ``integral_action`` (default true: z extended with the
       integrals of e_E, e_D, anti-windup); ``-lag`` knows the actuator lag (needs
       ``actuators.dynamics = "lag-rate-limit"``).
+    - ``"lqr-ff"`` / ``"lqr-ff-lag"`` (beyond the paper, ``control.hose_design.
+      design_hose_ff``): the hose design plus a gust feed-forward (the gust estimated from
+      alpha, beta minus their kinematic part, its force cancelled through the pseudo-inverse
+      of the control matrix), the position weight by the Bryson rule of the design; ``-lag``
+      also clips the command's lead over the actuator to tau rate_max (rate-aware
+      anti-windup). Same requirements as the lqr-hose designs (N = 1; ``-lag`` lagged
+      actuators).
 
     ``reference_offset_east_m`` / ``_down_m``: the commanded ball-joint position relative to
     the natural catenary; the trim setting u_trim is then solved from the statics so that the
@@ -217,7 +227,7 @@ class Controller(_Section):
 
     enabled: bool = False
     design: Literal["lqr-paper", "lqr-paper-lag", "lqr-custom", "lqr-hose",
-                    "lqr-hose-lag"] = "lqr-paper"
+                    "lqr-hose-lag", "lqr-ff", "lqr-ff-lag"] = "lqr-paper"
     method: Literal["continuous", "discrete-zoh"] = "continuous"
     period_s: float = Field(0.1, gt=0.0, le=1.0)
     reference_offset_east_m: float = Field(0.0, ge=-10.0, le=10.0)
@@ -232,9 +242,10 @@ class Controller(_Section):
     @model_validator(mode="after")
     def _weights(self) -> Controller:
         custom = self.design == "lqr-custom"
-        if self.integral_action is not None and not self.design.startswith("lqr-hose"):
+        if self.integral_action is not None and not self.design.startswith(HOSE_DESIGNS):
             raise ValueError(f"integral_action belongs to the hose-aware designs "
-                             f"('lqr-hose', 'lqr-hose-lag'), not '{self.design}'")
+                             f"('lqr-hose', 'lqr-hose-lag', 'lqr-ff', 'lqr-ff-lag'), not "
+                             f"'{self.design}'")
         if not custom and (self.q_diag is not None or self.r_diag is not None or self.lag):
             raise ValueError(f"q_diag / r_diag / lag belong to design = 'lqr-custom'; "
                              f"'{self.design}' uses the paper's weights (Eqs. 32-33)")
