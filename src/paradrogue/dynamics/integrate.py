@@ -114,7 +114,7 @@ def _normalize_quats(x, n):
 @nb.njit(cache=True)
 def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_ref,
                alpha_ref, ke_max, rec_every, plant, w, t_out, x_out, uc_out, mode_out, d_out,
-               status, s_int, s_gain, s_pos, s_vel, s_ctl, y_hist, z_out, lead_lim=0.0):
+               status, s_int, s_gain, s_pos, s_vel, s_ctl, y_hist, z_out, c_lim):
     """Integrate ``n_steps`` from state ``x`` (modified in place). Records every
     ``rec_every`` steps and at the end. ``status`` = [code, step, channel]: code 0 ok,
     1 non-finite state, 2 runaway rate, 3 runaway kinetic energy.
@@ -126,9 +126,10 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
     errors per control sample, ``y_hist`` (n_s, 4) work. ``z_out`` (nrec, 8) records the
     first 8 entries of the controller's z (held between samples).
 
-    ``lead_lim`` [deg] > 0 (``ControllerSpec.lead_limit_deg``): the command's lead over the
-    actuator is clipped, ``|u_cmd - u_act| <= lead_lim``, and a binding lead clip freezes the
-    integrals like the travel clip; 0 = none (the paths above unchanged)."""
+    ``c_lim = [lead, u_lo, u_hi]`` [deg], the controller's own limits: commands are clipped
+    to ``u_lo..u_hi`` (the plant's travel unless ``ControllerSpec.travel_deg``) and, if
+    ``lead > 0`` (``ControllerSpec.lead_limit_deg``), to ``|u_cmd - u_act| <= lead``; a
+    binding clip of either kind freezes the integrals (conditional integration)."""
     pp = plant[0]
     ap = plant[1]
     n = int(pp[chain.P_N])
@@ -160,6 +161,9 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
     nzl = nz - n_int  # 8 or 12: z without the integrals
     ie_e = 0.0
     ie_d = 0.0
+    lead_lim = c_lim[0]
+    cmin = c_lim[1]
+    cmax = c_lim[2]
     t_ctrl = n_ctrl * dt
     s_on = s_int[0]
     n_sens = max(s_int[1], 1)
@@ -243,9 +247,9 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
                 s_ = u_trim[j]
                 for k in range(nz):
                     s_ -= K[j, k] * z[k]
-                lo, hi = umin, umax
+                lo, hi = cmin, cmax
                 if lead_lim > 0.0:  # rate-aware: lead over the actuator within the limit
-                    lo, hi = max(umin, x[iu + j] - lead_lim), min(umax, x[iu + j] + lead_lim)
+                    lo, hi = max(cmin, x[iu + j] - lead_lim), min(cmax, x[iu + j] + lead_lim)
                 if s_ < lo or s_ > hi:
                     sat = 1
                 ucmd[j] = min(hi, max(lo, s_))
@@ -260,10 +264,10 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
                         s_ = u_trim[j]
                         for k in range(nz):
                             s_ -= K[j, k] * z[k]
-                        lo, hi = umin, umax
+                        lo, hi = cmin, cmax
                         if lead_lim > 0.0:
-                            lo = max(umin, x[iu + j] - lead_lim)
-                            hi = min(umax, x[iu + j] + lead_lim)
+                            lo = max(cmin, x[iu + j] - lead_lim)
+                            hi = min(cmax, x[iu + j] + lead_lim)
                         ucmd[j] = min(hi, max(lo, s_))
             if tau <= 0.0:
                 for j in range(4):
@@ -378,9 +382,12 @@ class ControllerSpec:
     # LoopSensors); None = perfect measurements (the paper's assumption, Sec. IV)
     sensors: object | None = None
     # beyond the paper (design = "lqr-ff-lag"): the command's lead over the actuator clipped
-    # to |u_cmd - u_act| <= lead_limit_deg (tau rate_max keeps the lag below its rate limit),
-    # a binding clip freezing the integrals; None = no lead clip (the paths above unchanged)
+    # to |u_cmd - u_act| <= lead_limit_deg (rate-aware anti-windup), a binding clip freezing
+    # the integrals; None = no lead clip (the paths above unchanged)
     lead_limit_deg: float | None = None
+    # the travel the controller clips its commands to, (lo, hi) [deg]; None = the plant's
+    # (ActuatorModel.u_min_deg / u_max_deg): a controller that knows the travel itself
+    travel_deg: tuple[float, float] | None = None
 
 
 @lru_cache(maxsize=64)
@@ -440,7 +447,7 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
     if controller is None:
         K = np.zeros((4, 8))
         ctrl_on, n_ctrl = 0, 1
-        lead_lim = 0.0
+        c_lim = np.array([0.0, plant.ap[chain.A_UMIN], plant.ap[chain.A_UMAX]])
         u_trim = np.full(4, U0_DEG)
         r_ref = np.zeros(3)
         alpha_ref = 0.0
@@ -456,12 +463,19 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
                              f"must be a multiple of dt_s = {dt}")
         u_trim = np.asarray(controller.u_trim_deg, float).reshape(4)
         r_ref = np.asarray(controller.r_ref_ned_m, float).reshape(3)
-        lead_lim = 0.0
+        c_lim = np.array([0.0, plant.ap[chain.A_UMIN], plant.ap[chain.A_UMAX]])
+        if controller.travel_deg is not None:
+            lo_, hi_ = (float(v) for v in controller.travel_deg)
+            if not (math.isfinite(lo_) and math.isfinite(hi_) and lo_ < hi_):
+                raise InputError("controller.travel_deg", controller.travel_deg,
+                                 "must be finite (lo, hi) with lo < hi [deg]")
+            c_lim[1:] = lo_, hi_
         if controller.lead_limit_deg is not None:
             lead_lim = float(controller.lead_limit_deg)
             if not (math.isfinite(lead_lim) and lead_lim > 0.0):
                 raise InputError("controller.lead_limit_deg", controller.lead_limit_deg,
                                  "must be a finite lead > 0 deg (None for no lead clip)")
+            c_lim[0] = lead_lim
         if controller.alpha_ref_rad is None:
             c = plant.config
             alpha_ref = design_alpha_trim_rad(float(c.airspeed_kias), float(c.altitude_m),
@@ -495,7 +509,7 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
                     r_ref, float(alpha_ref), float(ke_max_J), rec, _kernel_args(plant), w,
                     t_out, x_out, uc_out,
                     mode_out, d_out, status, sens["ints"], sens["gain"], sens["position_m"],
-                    sens["velocity_mps"], sens["control"], y_hist, z_out, lead_lim)
+                    sens["velocity_mps"], sens["control"], y_hist, z_out, c_lim)
     if status[0] != 0:
         t_fail = t0_s + status[1] * dt
         name = lay.state_names[status[2]] if status[2] >= 0 else "?"

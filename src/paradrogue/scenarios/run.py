@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from ..aero.struts import U_MAX_DEG, U_MIN_DEG
 from ..control.actuators import ActuatorModel, bandwidth_for_rate_hz
 from ..dynamics import chain
 from ..dynamics.friction import JointFriction
@@ -125,8 +126,6 @@ def trim_for_offset(sc: Scenario, offset_east_m: float, offset_down_m: float,
     linear step (SLSQP). Raises InputError if the offset is outside the reachable envelope."""
     from scipy.optimize import minimize
 
-    from ..aero.struts import U_MAX_DEG, U_MIN_DEG
-
     u0 = np.full(4, U0_DEG)
     st0 = _static(sc, u0)
     target = st0.joint_ned_m[1:] + np.array([offset_east_m, offset_down_m])
@@ -197,9 +196,9 @@ def _hose_regulator(design: str, kias: float, alt_m: float, links: int, struts: 
                     gust_on_hose: bool = False, gust_sigma_mps: tuple = (0.0, 0.0, 0.0),
                     gust_time_s: tuple = (1.0, 1.0, 1.0)):
     from ..control.hose_design import (
+        HoseWeights,
         catenary_state,
         design_hose_ff,
-        HoseWeights,
         design_hose_regulator,
         ff_position_tolerance_m,
         linearise_hose,
@@ -479,8 +478,11 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
             lead = None  # lqr-ff-lag: the lead the actuator can follow within one period
             if c.design == "lqr-ff-lag":
                 lead = lead_limit_deg(design_act, c.period_s)
+            # lqr-ff: the controller knows the strut travel itself (holes 12..1), whatever
+            # the plant's clip (docs/closed_loop.md, "lqr-ff")
+            travel = (U_MIN_DEG, U_MAX_DEG) if c.design.startswith("lqr-ff") else None
             spec = ControllerSpec(reg.K, u_trim, ref, c.period_s, alpha_ref,
-                                  sensors_for(sc, seed), lead)
+                                  sensors_for(sc, seed), lead, travel)
     return Prepared(sc, plant, x0, np.asarray(u_trim, float), cat, "trim.static_equilibrium",
                     ref, spec, reg, np.asarray(u_trim, float), plant_act, seed, gusts, fb)
 
