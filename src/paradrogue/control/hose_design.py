@@ -421,7 +421,7 @@ def _sampled_closed_loop(reg: HoseRegulator, gust: HoseGustModel, control_period
     M[:n, :n] = A
     M[:n, n:n + 4] = Bu
     M[:n, n + 4:] = Bgc
-    E = sla_expm(M * control_period_s)
+    E = _expm(M * control_period_s)
     phi, gam, gam_g = E[:n, :n], E[:n, n:n + 4], E[:n, n + 4:]
     nz = reg.K.shape[1]
     Cz = np.zeros((nz, n))  # z = Cz X + Gz g (kernel order: z8, u_act - u_trim, integrals)
@@ -440,7 +440,7 @@ def _sampled_closed_loop(reg: HoseRegulator, gust: HoseGustModel, control_period
     return phi - gam @ Kx, gam_g - gam @ Kg, Lx, Lg
 
 
-def sla_expm(M: np.ndarray) -> np.ndarray:
+def _expm(M: np.ndarray) -> np.ndarray:
     import scipy.linalg as sla
 
     return sla.expm(M)
