@@ -19,12 +19,20 @@ def _max_joint_diff(a, b) -> float:
     return max(float(np.abs(a[f"joint_{x}_m"] - b[f"joint_{x}_m"]).max()) for x in "ned")
 
 
-@pytest.mark.parametrize("name,seed", [("worst-case", 2), ("worst-case-hose-lqr", 3),
-                                       ("bandwidth-25", 4)])
-def test_builtin_controller_through_python_path_matches_compiled(name, seed):
-    """Paper LQR (K 4x8), hose LQR with integrals and anti-windup (4x10, saturating), and
-    the lag-aware paper design with lagged, rate-limited actuators (4x12)."""
+@pytest.mark.parametrize("name,seed,design", [("worst-case", 2, None),
+                                              ("worst-case-hose-lqr", 3, None),
+                                              ("bandwidth-25", 4, None),
+                                              ("worst-case-lqr-ff", 1, None),
+                                              ("bandwidth-25", 2, "lqr-ff-lag")])
+def test_builtin_controller_through_python_path_matches_compiled(name, seed, design):
+    """Paper LQR (K 4x8), hose LQR with integrals and anti-windup (4x10, saturating), the
+    lag-aware paper design with lagged, rate-limited actuators (4x12), and lqr-ff / lqr-ff-lag
+    (the gust feed-forward, the controller's own travel and the rate-aware lead clip)."""
+    from paradrogue.scenarios.overrides import with_design
+
     sc = pd.load_scenario(name)
+    if design is not None:
+        sc = with_design(sc, design)
     compiled = pd.simulate(sc, seed=seed)
     ctl = pd.controller_for(sc, seed=seed)
     assert isinstance(ctl, LinearFeedback)

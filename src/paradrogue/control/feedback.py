@@ -33,9 +33,15 @@ class LinearFeedback:
         Trim angle of attack subtracted from alpha in z[4] [rad].
     period_s : float
         Sample period [s] (0.1 s in the paper).
+    travel_deg : (float, float) or None
+        The travel the law clips its commands to [deg] (None: ``ctx.travel_deg``).
+    lead_limit_deg : float or None
+        ``lqr-ff-lag``'s rate-aware clip ``|u_cmd - u_act| <= lead`` [deg] (None: none).
     """
 
-    def __init__(self, K, u_trim_deg, alpha_ref_rad: float, period_s: float = 0.1) -> None:
+    def __init__(self, K, u_trim_deg, alpha_ref_rad: float, period_s: float = 0.1,
+                 travel_deg: tuple[float, float] | None = None,
+                 lead_limit_deg: float | None = None) -> None:
         self.K = np.array(K, dtype=float)
         if self.K.shape not in _K_SHAPES:
             raise InputError("controller.K", self.K.shape, "must have shape (4, 8), (4, 12), "
@@ -47,27 +53,34 @@ class LinearFeedback:
         self._n_int = 2 if nz in (10, 14) else 0
         self._lag = nz - self._n_int == 12
         self._ie = np.zeros(2)
-        self._lo, self._hi = U_MIN_DEG, U_MAX_DEG
+        self._own_travel = travel_deg is not None
+        self._lo, self._hi = (U_MIN_DEG, U_MAX_DEG) if travel_deg is None else \
+            (float(travel_deg[0]), float(travel_deg[1]))
+        self.lead_limit_deg = None if lead_limit_deg is None else float(lead_limit_deg)
 
     def reset(self, ctx: ControllerContext | None = None) -> None:
         """Integrals back to zero (called before every run); the travel from ``ctx``."""
         self._ie = np.zeros(2)
-        if ctx is not None:
+        if ctx is not None and not self._own_travel:
             self._lo, self._hi = (float(v) for v in ctx.travel_deg)
 
     def step(self, t_s: float, meas: Measurement) -> np.ndarray:
         """The command [deg] at sample ``t_s``."""
         z = meas.z(self.alpha_ref_rad, self.u_trim_deg if self._lag else None)
+        lo, hi = np.full(4, self._lo), np.full(4, self._hi)
+        if self.lead_limit_deg is not None:  # rate-aware: the lead the actuator can follow
+            lo = np.maximum(lo, meas.actuator_deg - self.lead_limit_deg)
+            hi = np.minimum(hi, meas.actuator_deg + self.lead_limit_deg)
         if self._n_int:
             ie_new = self._ie + self.period_s * z[:2]
             u = self.u_trim_deg - self.K @ np.concatenate([z, ie_new])
-            if np.any((u < self._lo) | (u > self._hi)):  # conditional integration
+            if np.any((u < lo) | (u > hi)):  # conditional integration
                 u = self.u_trim_deg - self.K @ np.concatenate([z, self._ie])
             else:
                 self._ie = ie_new
         else:
             u = self.u_trim_deg - self.K @ z
-        return np.clip(u, self._lo, self._hi)
+        return np.minimum(hi, np.maximum(lo, u))
 
 
 class HoldTrim:

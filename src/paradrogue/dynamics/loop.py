@@ -148,6 +148,7 @@ def run_with_controller(plant: PackedPlant, x0: np.ndarray, duration_s: float,
     sens_p = np.zeros((1, 2))
     sens_c = np.zeros((1, 4))
     y_hist = np.zeros((1, 4))
+    c_lim = np.array([0.0, u_min, u_max])  # no controller inside the kernel: its limits off
     out_t, out_x, out_u, out_m, out_d = [], [], [], [], []
     mode = MODE_STICK if stick_at_start else MODE_SLIP
     n_seg = -(-n_steps // n_ctrl)
@@ -159,7 +160,8 @@ def run_with_controller(plant: PackedPlant, x0: np.ndarray, duration_s: float,
         n_here = min(n_ctrl, n_steps - step0)
         nr = run_kernel(x, t_k, dt, n_here, mode, u_cmd, K0, 0, 1, u_cmd, zeros3, 0.0,
                         float(ke_max_J), rec_k, plant.args, w, t_seg, x_seg, uc_seg, mode_seg,
-                        d_seg, status, sens_i, sens_g, sens_p, sens_p, sens_c, y_hist, z_seg)
+                        d_seg, status, sens_i, sens_g, sens_p, sens_p, sens_c, y_hist, z_seg,
+                        c_lim)
         if status[0] != 0:
             raise DivergenceError(divergence_message(status, x, lay, t_k, dt, ke_max_J))
         last = k == n_seg - 1

@@ -219,6 +219,9 @@ class Forebody(_Section):
     t_begin_s: float = Field(0.0, ge=0.0, le=3600.0)
 
 
+HOSE_DESIGNS = ("lqr-hose", "lqr-ff")  # prefixes of the designs on the hose linearisation
+
+
 class Controller(_Section):
     """The station-keeping regulator (Sec. III.C, Eqs. 23-33), sampled at ``period_s`` with
     a zero-order hold. ``design``:
@@ -234,6 +237,13 @@ class Controller(_Section):
       joint position and velocity, ``integral_action`` (default true: z extended with the
       integrals of e_E, e_D, anti-windup); ``-lag`` knows the actuator lag (needs
       ``actuators.dynamics = "lag-rate-limit"``);
+    - ``"lqr-ff"`` / ``"lqr-ff-lag"`` (beyond the paper, ``control.hose_design.
+      design_hose_ff``): the hose design plus a gust feed-forward (the gust estimated from
+      alpha, beta minus their kinematic part, its force cancelled through the pseudo-inverse
+      of the control matrix), the position weight by the Bryson rule of the design; ``-lag``
+      also clips the command's lead over the actuator to rate_max (tau + T) (rate-aware
+      anti-windup). Same requirements as the lqr-hose designs (N = 1; ``-lag`` lagged
+      actuators);
     - ``"python"``: a user's controller object (the :mod:`paradrogue.protocols` interface),
       made by ``factory = "module:function"`` (``function()`` returns the controller; an
       importable module or a path ``dir/file.py:function``). Runs between compiled segments.
@@ -244,7 +254,7 @@ class Controller(_Section):
 
     enabled: bool = False
     design: Literal["lqr-paper", "lqr-paper-lag", "lqr-custom", "lqr-hose",
-                    "lqr-hose-lag", "python"] = "lqr-paper"
+                    "lqr-hose-lag", "lqr-ff", "lqr-ff-lag", "python"] = "lqr-paper"
     factory: str | None = None
     method: Literal["continuous", "discrete-zoh"] = "continuous"
     period_s: float = Field(0.1, gt=0.0, le=1.0)
@@ -268,9 +278,10 @@ class Controller(_Section):
             if ":" not in self.factory or self.factory.startswith(":") or \
                     self.factory.endswith(":"):
                 raise ValueError(f"factory = {self.factory!r}: must be 'module:function'")
-        if self.integral_action is not None and not self.design.startswith("lqr-hose"):
+        if self.integral_action is not None and not self.design.startswith(HOSE_DESIGNS):
             raise ValueError(f"integral_action belongs to the hose-aware designs "
-                             f"('lqr-hose', 'lqr-hose-lag'), not '{self.design}'")
+                             f"('lqr-hose', 'lqr-hose-lag', 'lqr-ff', 'lqr-ff-lag'), not "
+                             f"'{self.design}'")
         if not custom and (self.q_diag is not None or self.r_diag is not None or self.lag):
             raise ValueError(f"q_diag / r_diag / lag belong to design = 'lqr-custom'; "
                              f"'{self.design}' uses the paper's weights (Eqs. 32-33)")
