@@ -285,16 +285,28 @@ def regulator_for(sc: Scenario, design_actuator: ActuatorModel):
 
 
 def gust_series_for(sc: Scenario, seed: int, scale: float = 1.0, intensity: str | None = None):
-    """The Dryden record of ``[turbulence]`` (None for intensity "none")."""
+    """The gust record of ``[turbulence]``: a user's ``record`` file, else the Dryden draw
+    of ``seed`` (None for intensity "none")."""
     from ..disturbances.dryden import dryden_parameters, generate_gusts
     from ..mass import hose_properties
 
     t = sc.turbulence
     inten = t.intensity if intensity is None else intensity
-    if inten == "none":
-        return None
     from ..atmosphere import flight_condition
 
+    if t.record is not None:  # a user's record (disturbances.record) in place of Dryden
+        from ..disturbances.record import read_gust_record
+
+        fc = flight_condition(sc.flight.airspeed_kias, sc.flight.altitude_m)
+        cover = hose_properties(sc.hose.full_of_fuel).length_m * 1.2 \
+            if t.mode == "frozen" else 0.0
+        g = read_gust_record(t.record, duration_s=sc.run.duration_s, dt_s=sc.run.dt_s,
+                             airspeed_tas_mps=fc.true_airspeed_mps, cover_aft_m=cover,
+                             frame=t.record_frame)
+        f = t.scale * scale
+        return g if f == 1.0 else replace(g, gust_ned_mps=g.gust_ned_mps * f)
+    if inten == "none":
+        return None
     fc = flight_condition(sc.flight.airspeed_kias, sc.flight.altitude_m)
     p = dryden_parameters(inten, t.spec, altitude_m=max(sc.flight.altitude_ft, 10.0) * FT_M,
                           airspeed_tas_mps=fc.true_airspeed_mps)
@@ -544,7 +556,9 @@ def simulate_prepared(prep: Prepared) -> tuple[SimulationResult, float]:
             "initial_catenary": prep.catenary_source, "seed": prep.seed,
             "control": prep.controller is not None or prep.py_controller is not None,
             "control_period_s": sc.controller.period_s,
-            "turbulence": sc.turbulence.intensity, "forebody": sc.forebody.enabled,
+            "turbulence": (sc.turbulence.intensity if sc.turbulence.record is None
+                           else f"record {sc.turbulence.record}"),
+            "forebody": sc.forebody.enabled,
             "actuators": "ideal" if prep.plant_actuator is None or prep.plant_actuator.is_ideal
             else prep.plant_actuator.name}
     if prep.controller is not None:

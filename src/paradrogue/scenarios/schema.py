@@ -187,9 +187,15 @@ class Turbulence(_Section):
     drogue only, as the paper does ("added to the airspeed at the drogue", Sec. IV);
     ``"hose-and-drogue"`` (default) also at every hose point. ``seed`` is the default;
     ``simulate --seed`` and campaigns override it. ``scale`` multiplies the gust record
-    (1 = the standard's sigmas)."""
+    (1 = the standard's sigmas). ``record = "PATH.csv"``: a user's gust record (columns
+    t_s, u_mps, v_mps, w_mps: air-mass velocity perturbation in tanker NED, or u as a
+    headwind gust with ``record_frame = "headwind"``; disturbances.record) in place of the
+    Dryden draw, sampled and applied as one; ``intensity`` then is only what the designs
+    assume (lqr-ff's rule), and seeds do not change the record."""
 
     intensity: Literal["none", "light", "moderate", "severe"] = "none"
+    record: str | None = Field(None, min_length=1)
+    record_frame: Literal["ned", "headwind"] = "ned"
     spec: Literal["8785c", "1797"] = "8785c"
     seed: int = Field(0, ge=0, lt=2**63)
     mode: Literal["uniform", "frozen"] = "uniform"
