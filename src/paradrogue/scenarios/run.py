@@ -219,6 +219,45 @@ def _hose_regulator(design: str, kias: float, alt_m: float, links: int, struts: 
     return design_hose_regulator(model, integral, act, control_period_s=period_s)
 
 
+@lru_cache(maxsize=32)
+def _hose_models(kias: float, alt_m: float, links: int, struts: int, aero: str, full: bool,
+                 cdn: float, cft: float, wind: tuple, joint: tuple):
+    """(HoseLinearModel, GustInputModel) of the nominal plant at the natural catenary."""
+    from ..control.gust_model import linearise_gust_at_drogue
+    from ..control.hose_design import catenary_state, linearise_hose
+    from ..dynamics.trim import static_equilibrium
+
+    if links != 1:
+        raise InputError("hose.links", links, "design 'mpc' predicts with the N = 1 "
+                         "hose-drogue (one link with the stuck drogue)")
+    u0 = np.full(4, U0_DEG)
+    st = _static_cached(tuple(u0), kias, alt_m, links, struts, aero, full, cdn, cft, wind,
+                        static_equilibrium)
+    cfg = PlantConfig(n_links=1, airspeed_kias=kias, altitude_m=alt_m, full_of_fuel=full,
+                      hose_aero=HoseAeroCoefficients(cdn, cft), struts=struts,
+                      aero_model=aero, joint=JointFriction(*joint),
+                      steady_wind_ned_mps=wind)
+    plant = build_plant(cfg)
+    model = linearise_hose(plant, catenary_state(plant, st.link_quat, st.drogue_quat, u0), u0)
+    return model, linearise_gust_at_drogue(plant, model.x_eq, u0)
+
+
+def mpc_controller_for(sc: Scenario):
+    """A fresh :class:`paradrogue.control.mpc.MpcController` for ``[controller] design =
+    "mpc"`` on the scenario's nominal plant (the linear models cached)."""
+    from ..control.mpc import MpcController
+
+    j, c = sc.joint, sc.controller
+    model, gust = _hose_models(
+        sc.flight.airspeed_kias, sc.flight.altitude_m, sc.hose.links, sc.drogue.struts,
+        sc.drogue.aero, sc.hose.full_of_fuel, sc.hose.cd_normal, sc.hose.cf_tangent,
+        tuple(sc.wind.steady_ned_mps), (j.model, j.mu_static, j.mu_kinetic,
+                                        j.ball_radius_in * IN_M, j.preload_lbf * LBF_N,
+                                        j.b_f_Nms_rad))
+    return MpcController(model, 2.0 if c.horizon_s is None else c.horizon_s,
+                         0.0 if c.preview_s is None else c.preview_s, c.period_s, gust=gust)
+
+
 def regulator_for(sc: Scenario, design_actuator: ActuatorModel):
     """The LQR of ``[controller]`` designed at the scenario's flight condition (hole 9)."""
     c = sc.controller
@@ -439,7 +478,7 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
                        sc.initial.offset_down_m)
     spec = reg = py = alpha_ref = None
     if sc.controller.enabled:
-        reg = None if c.design == "python" else regulator_for(sc, design_act)
+        reg = None if c.design in ("python", "mpc") else regulator_for(sc, design_act)
         if c.alpha_ref_deg is not None:
             alpha_ref = math.radians(c.alpha_ref_deg)
         elif c.reference_offset_east_m or c.reference_offset_down_m:
@@ -451,12 +490,14 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
         else:
             alpha_ref = reg.model.alpha_trim_rad
         if ctrl_on:
-            if controller is not None or c.design == "python":
+            if controller is not None or c.design in ("python", "mpc"):
                 if sc.sensors.enabled:
                     raise InputError("sensors.enabled", True, "the sensor and filter models "
                                      "run with the compiled regulators only, not with a "
                                      "Python controller")
-                py = controller if controller is not None else make_controller(c.factory)
+                py = controller if controller is not None else (
+                    mpc_controller_for(sc) if c.design == "mpc" else
+                    make_controller(c.factory))
             else:
                 spec = ControllerSpec(reg.K, u_trim, ref, c.period_s, alpha_ref,
                                       sensors_for(sc, seed))
@@ -554,6 +595,8 @@ def controller_for(sc: Scenario, seed: int | None = None):
         from .controllers import make_controller
 
         return make_controller(sc.controller.factory)
+    if sc.controller.design == "mpc":
+        return mpc_controller_for(sc)
     if sc.sensors.enabled:
         raise InputError("sensors.enabled", True, "the sensor and filter models run with the "
                          "compiled regulators only")
@@ -598,5 +641,5 @@ def run_one(scenario_spec: dict, overrides: dict, seed: int) -> dict[str, Any]:
 __all__ = ["Prepared", "prepare", "run_scenario", "simulate_prepared", "run_one",
            "check_campaign", "resolve_scenario", "builtin_names", "trim_for_offset",
            "plant_config", "actuator_model", "regulator_for", "sensors_for", "CAMPAIGN_PARAMETERS",
-           "controller_for",
+           "controller_for", "mpc_controller_for",
            "bandwidth_for_rate_hz"]

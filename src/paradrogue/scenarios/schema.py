@@ -217,6 +217,10 @@ class Controller(_Section):
     - ``"python"``: a user's controller object (the :mod:`paradrogue.protocols` interface),
       made by ``factory = "module:function"`` (``function()`` returns the controller; an
       importable module or a path ``dir/file.py:function``). Runs between compiled segments.
+    - ``"mpc"`` (beyond the paper, ``control.mpc``): constraint-aware linear MPC on the same
+      hose-drogue model (travel and rate as hard constraints, OSQP), ``horizon_s`` (2..10 s,
+      default 2) and gust foresight ``preview_s`` (0..horizon_s, default 0). Runs between
+      compiled segments.
 
     ``reference_offset_east_m`` / ``_down_m``: the commanded ball-joint position relative to
     the natural catenary; the trim setting u_trim is then solved from the statics so that the
@@ -224,7 +228,7 @@ class Controller(_Section):
 
     enabled: bool = False
     design: Literal["lqr-paper", "lqr-paper-lag", "lqr-custom", "lqr-hose",
-                    "lqr-hose-lag", "python"] = "lqr-paper"
+                    "lqr-hose-lag", "python", "mpc"] = "lqr-paper"
     factory: str | None = None
     method: Literal["continuous", "discrete-zoh"] = "continuous"
     period_s: float = Field(0.1, gt=0.0, le=1.0)
@@ -236,6 +240,8 @@ class Controller(_Section):
     lag: bool = False
     q_actuator: float = Field(0.0, ge=0.0)
     integral_action: bool | None = None
+    horizon_s: float | None = Field(None, ge=2.0, le=10.0)  # design "mpc"; default 2 s
+    preview_s: float | None = Field(None, ge=0.0, le=10.0)  # design "mpc"; default 0 s
 
     @model_validator(mode="after")
     def _weights(self) -> Controller:
@@ -251,6 +257,19 @@ class Controller(_Section):
         if self.integral_action is not None and not self.design.startswith("lqr-hose"):
             raise ValueError(f"integral_action belongs to the hose-aware designs "
                              f"('lqr-hose', 'lqr-hose-lag'), not '{self.design}'")
+        if self.design == "mpc":
+            h = 2.0 if self.horizon_s is None else float(self.horizon_s)
+            n = round(h / self.period_s)
+            if abs(n * self.period_s - h) > 1e-9:
+                raise ValueError(f"horizon_s = {self.horizon_s}: must be a multiple of "
+                                 f"period_s = {self.period_s}")
+            p = 0.0 if self.preview_s is None else float(self.preview_s)
+            if not (0.0 <= p <= h):
+                raise ValueError(f"preview_s = {self.preview_s}: must be within 0..horizon_s "
+                                 f"= {h} s")
+        elif self.horizon_s is not None or self.preview_s is not None:
+            raise ValueError(f"horizon_s / preview_s belong to design = 'mpc', not "
+                             f"'{self.design}'")
         if not custom and (self.q_diag is not None or self.r_diag is not None or self.lag):
             raise ValueError(f"q_diag / r_diag / lag belong to design = 'lqr-custom'; "
                              f"'{self.design}' uses the paper's weights (Eqs. 32-33)")

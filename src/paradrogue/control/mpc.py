@@ -1,0 +1,462 @@
+"""Beyond the paper: a constraint-aware linear MPC for station keeping (``design = "mpc"``).
+
+Prediction model (docs/closed_loop.md, "Constraint-aware MPC"): the stuck-joint N = 1
+hose-drogue of :mod:`paradrogue.control.hose_design` (``linearise_hose``) in joint
+coordinates ``y = [e_E, e_D, v_E, v_D]`` (ball joint minus its catenary position, and its
+velocity, tanker NED; ``y = C_pv x_h``), discretised by the zero-order hold at the control
+period T (0.1 s), with
+
+- the first-order actuator lag (Eq. 22 without the rate limit) as four more states
+  ``u_act - u_trim`` for lagged actuators (the exact sampled lag with u_cmd held over T, as
+  ``hose_design``'s lag-aware design); none for ideal actuators;
+- the gust at the drogue as a known input ``G g`` (:mod:`paradrogue.control.gust_model`):
+  without preview the east and down components are read from the measured alpha and beta
+  minus their kinematic part (the linear model's alpha, beta rows of the joint state and the
+  struts), held over the horizon; with ``preview_s`` = p > 0 the record of the next p s
+  (``ctx.extras["gust_series"]``) adds the gust's change (and its north component);
+- an offset-free input disturbance ``d`` (2, m/s^2 on the joint acceleration), estimated
+  from the one-step prediction residual of the measured joint state by a first-order
+  observer of time constant ``MpcWeights.disturbance_time_s`` (it takes up the north gust,
+  the forebody's flow beyond the alpha/beta estimate and the model's nonlinearity).
+
+Decision variables: the predicted states and the commands ``u_cmd`` of N = horizon / T steps.
+Cost (Bryson: 1 / allowed^2), relative to the steady-state target (x_ss, u_ss) of the
+predicted disturbance (``y = [r, 0]``, the minimum-norm strut setting):
+
+- joint position 5 cm (the paper's tolerance) -> 400 m^-2; joint velocity 0.25 m/s -> 16;
+- strut command deviation from u_ss 7.24 deg (the travel below hole 9) -> 0.019 deg^-2;
+- command move per sample 7.24 deg -> 0.019 deg^-2 (the rate is a hard constraint, not a
+  weight);
+- terminal cost: the DARE solution of the same problem on z = [x, u_cmd_prev] with the move
+  as input, so that without active constraints the first move is the infinite-horizon LQR's.
+
+Hard constraints at every predicted step: travel ``lo <= u_cmd <= hi`` (``ctx.travel_deg``)
+and, for lagged actuators, ``|u_cmd - u_act| <= tau * rate_max``: the lag's rate
+``(u_cmd - u_act) / tau`` is largest at the start of a hold and decays, so it never exceeds
+the rate limit. The QP (OSQP, sparse) is built once per actuator setting; each step only
+updates q, l, u and warm-starts. A failed solve falls back to the previous plan's next move
+(or, without a plan, the clipped unconstrained LQR move) and is counted (``n_fallback``).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+
+from ..errors import InputError, check_positive
+from ..protocols import ControllerContext, Measurement
+from .gust_model import GustInputModel, linearise_gust_at_drogue
+from .hose_design import POSITION_TOLERANCE_M, TRAVEL_BELOW_HOLE9_DEG, HoseLinearModel
+from .lqr import augment_with_lag, zoh
+
+MIN_HORIZON_S = 2.0  # at least 20 steps of 0.1 s
+MAX_HORIZON_S = 10.0
+
+
+@dataclass(frozen=True)
+class MpcWeights:
+    """Bryson scales (module docstring) and the disturbance observer's time constant."""
+
+    position_m: float = POSITION_TOLERANCE_M
+    velocity_mps: float = 0.25
+    input_deg: float = TRAVEL_BELOW_HOLE9_DEG
+    move_deg: float = TRAVEL_BELOW_HOLE9_DEG
+    disturbance_time_s: float = 0.3
+
+    def __post_init__(self) -> None:
+        for name in ("position_m", "velocity_mps", "input_deg", "move_deg",
+                     "disturbance_time_s"):
+            check_positive(f"MpcWeights.{name}", getattr(self, name))
+
+
+@dataclass(frozen=True)
+class PredictionModel:
+    """x_{k+1} = Ad x_k + Bd du_k + Gd g_k + Ed d (x = y (| u_act - u_trim)), and the
+    continuous matrices of the same model for the steady-state target."""
+
+    Ad: np.ndarray
+    Bd: np.ndarray
+    Gd: np.ndarray  # per m/s of gust at the drogue (NED)
+    Ed: np.ndarray  # per m/s^2 of joint acceleration disturbance (E, D)
+    Ac: np.ndarray
+    Bc: np.ndarray
+    Gc: np.ndarray
+    Ec: np.ndarray
+    period_s: float
+    tau_s: float  # 0: ideal actuators (no lag states)
+
+    @property
+    def n(self) -> int:
+        return self.Ad.shape[0]
+
+    @property
+    def lagged(self) -> bool:
+        return self.tau_s > 0.0
+
+    def steady_state(self, r_m: np.ndarray, w_c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(x_ss, du_ss) of y = [r, 0, 0] under a constant continuous disturbance ``w_c``
+        (n,): the minimum-norm strut deviation solving the joint-state rows."""
+        return self._ss(np.atleast_2d(r_m), np.atleast_2d(w_c))
+
+    def _ss(self, r: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Row-wise (many targets): r (k, 2), w (k, n)."""
+        y = np.zeros((r.shape[0], 4))
+        y[:, 0:2] = r
+        rhs = -(y @ self.Ac[:4, :4].T + w[:, :4])
+        du = rhs @ self._B_pinv.T
+        x = y if not self.lagged else np.hstack([y, du])
+        return x, du
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_B_pinv", np.linalg.pinv(self.Bc[:4, :4] if not self.lagged
+                                                           else self._b_joint()))
+
+    def _b_joint(self) -> np.ndarray:
+        # lagged: at steady state u_act = u_cmd, so the joint rows see Ac[:4, 4:]
+        return self.Ac[:4, 4:8]
+
+
+def prediction_model(model: HoseLinearModel, gust: GustInputModel, period_s: float = 0.1,
+                     tau_s: float = 0.0) -> PredictionModel:
+    """The MPC's prediction model (module docstring) at sample period ``period_s``."""
+    T = check_positive("controller.period_s", period_s, "s")
+    Tm = model.C_pv  # y = Tm x_h
+    Ti = np.linalg.inv(Tm)
+    Ay, By, Gy = Tm @ model.A @ Ti, Tm @ model.B, Tm @ gust.G
+    Ey = np.zeros((4, 2))
+    Ey[2:4] = np.eye(2)
+    if tau_s > 0.0:
+        Ac, Bc = augment_with_lag(Ay, By, tau_s)
+        Gc = np.vstack([Gy, np.zeros((4, 3))])
+        Ec = np.vstack([Ey, np.zeros((4, 2))])
+    else:
+        Ac, Bc, Gc, Ec = Ay, By, Gy, Ey
+    Ad, BGE = zoh(Ac, np.hstack([Bc, Gc, Ec]), T)
+    return PredictionModel(Ad, BGE[:, :4], BGE[:, 4:7], BGE[:, 7:9], Ac, Bc, Gc, Ec, T,
+                           float(tau_s))
+
+
+@dataclass
+class MpcQp:
+    """The sparse QP of N steps: v = [x_0 .. x_N, u_0 .. u_{N-1}] (deviations), cost
+    0.5 v' P v + q' v, constraints l <= A v <= u (rows: x_0, dynamics, travel (, rate))."""
+
+    P: sp.csc_matrix
+    A: sp.csc_matrix
+    l0: np.ndarray
+    u0: np.ndarray
+    Ht: sp.csr_matrix  # the target-tracking part of the Hessian (q = -2 Ht v_t - ...)
+    R: np.ndarray
+    P_term: np.ndarray  # DARE solution on z = [x, u_prev]
+    K_term: np.ndarray  # its gain: move = -K (z - z_ss)
+    N: int
+    n: int
+    m: int = 4
+
+    @property
+    def n_var(self) -> int:
+        return (self.N + 1) * self.n + self.N * self.m
+
+    def x_index(self, k: int) -> slice:
+        return slice(k * self.n, (k + 1) * self.n)
+
+    def u_index(self, k: int) -> slice:
+        o = (self.N + 1) * self.n
+        return slice(o + k * self.m, o + (k + 1) * self.m)
+
+
+def build_qp(pred: PredictionModel, weights: MpcWeights, n_steps: int,
+             travel_dev_deg: tuple[float, float], lead_max_deg: float | None) -> MpcQp:
+    """The QP matrices (module docstring); ``travel_dev_deg`` the travel relative to the
+    model's trim, ``lead_max_deg`` = tau * rate_max (None: ideal actuators, no rate rows)."""
+    N, n, m = int(n_steps), pred.n, 4
+    if N < 1:
+        raise InputError("controller.horizon_s", N, "needs at least one step")
+    Q = np.zeros((n, n))
+    Q[0:2, 0:2] = np.eye(2) / weights.position_m**2
+    Q[2:4, 2:4] = np.eye(2) / weights.velocity_mps**2
+    Ru = np.eye(m) / weights.input_deg**2
+    R = np.eye(m) / weights.move_deg**2
+    # terminal cost: DARE on z = [x, u_prev], input the move
+    Az = np.block([[pred.Ad, pred.Bd], [np.zeros((m, n)), np.eye(m)]])
+    Bz = np.vstack([pred.Bd, np.eye(m)])
+    Qz = sla.block_diag(Q, Ru)
+    Pz = sla.solve_discrete_are(Az, Bz, Qz, R)
+    Kz = np.linalg.solve(R + Bz.T @ Pz @ Bz, Bz.T @ Pz @ Az)
+    nx = (N + 1) * n
+    nv = nx + N * m
+    Ht = np.zeros((nv, nv))
+
+    def xi(k):
+        return slice(k * n, (k + 1) * n)
+
+    def ui(k):
+        return slice(nx + k * m, nx + (k + 1) * m)
+
+    for k in range(1, N):
+        Ht[xi(k), xi(k)] += Q
+        Ht[ui(k - 1), ui(k - 1)] += Ru
+    zi = np.r_[np.arange(N * n, nx), np.arange(nx + (N - 1) * m, nv)]
+    Ht[np.ix_(zi, zi)] += Pz
+    Hm = np.zeros((nv, nv))
+    for k in range(N):
+        Hm[ui(k), ui(k)] += R
+        if k > 0:
+            Hm[ui(k - 1), ui(k - 1)] += R
+            Hm[ui(k), ui(k - 1)] -= R
+            Hm[ui(k - 1), ui(k)] -= R
+    H = Ht + Hm
+    H = 0.5 * (H + H.T)
+    # constraints
+    rows = []
+    Aeq = np.zeros(((N + 1) * n, nv))
+    Aeq[0:n, xi(0)] = np.eye(n)
+    for k in range(N):
+        r0 = (k + 1) * n
+        Aeq[r0:r0 + n, xi(k + 1)] = np.eye(n)
+        Aeq[r0:r0 + n, xi(k)] = -pred.Ad
+        Aeq[r0:r0 + n, ui(k)] = -pred.Bd
+    rows.append(Aeq)
+    Atr = np.zeros((N * m, nv))
+    for k in range(N):
+        Atr[k * m:(k + 1) * m, ui(k)] = np.eye(m)
+    rows.append(Atr)
+    lo, hi = float(travel_dev_deg[0]), float(travel_dev_deg[1])
+    l0 = [np.zeros((N + 1) * n), np.full(N * m, lo)]
+    u0 = [np.zeros((N + 1) * n), np.full(N * m, hi)]
+    if lead_max_deg is not None:
+        if not pred.lagged:
+            raise InputError("controller", "rate constraint", "needs the lag states")
+        Ara = np.zeros((N * m, nv))
+        for k in range(N):
+            Ara[k * m:(k + 1) * m, ui(k)] = np.eye(m)
+            Ara[k * m:(k + 1) * m, slice(k * n + 4, k * n + 8)] = -np.eye(m)
+        rows.append(Ara)
+        l0.append(np.full(N * m, -lead_max_deg))
+        u0.append(np.full(N * m, lead_max_deg))
+    A = np.vstack(rows)
+    return MpcQp(sp.csc_matrix(2.0 * np.triu(H)), sp.csc_matrix(A), np.concatenate(l0),
+                 np.concatenate(u0), sp.csr_matrix(Ht), R, Pz, Kz, N, n, m)
+
+
+class MpcController:
+    """Constraint-aware MPC on the hose-drogue model (module docstring); implements
+    :class:`paradrogue.protocols.Controller`.
+
+    Parameters
+    ----------
+    model : HoseLinearModel
+        The stuck-joint N = 1 linearisation (``hose_design.linearise_hose``).
+    horizon_s : float
+        Prediction horizon [s] (>= 2 s, a multiple of ``period_s``).
+    preview_s : float
+        Gust foresight [s] from ``ctx.extras["gust_series"]`` (0: none; <= horizon).
+    period_s : float
+        Sample period [s].
+    weights : MpcWeights
+        Bryson scales.
+    gust : GustInputModel, optional
+        The gust input (default: ``gust_model.linearise_gust_at_drogue`` on the model).
+    """
+
+    def __init__(self, model: HoseLinearModel, horizon_s: float = 2.0, preview_s: float = 0.0,
+                 period_s: float = 0.1, weights: MpcWeights | None = None,
+                 gust: GustInputModel | None = None) -> None:
+        self.period_s = check_positive("controller.period_s", period_s, "s")
+        hs = float(horizon_s)
+        if not (math.isfinite(hs) and MIN_HORIZON_S - 1e-9 <= hs <= MAX_HORIZON_S):
+            raise InputError("controller.horizon_s", horizon_s,
+                             f"must be within {MIN_HORIZON_S}..{MAX_HORIZON_S} s")
+        self.n_steps = int(round(hs / self.period_s))
+        if abs(self.n_steps * self.period_s - hs) > 1e-9:
+            raise InputError("controller.horizon_s", horizon_s,
+                             f"must be a multiple of period_s = {self.period_s}")
+        ps = float(preview_s)
+        if not (math.isfinite(ps) and 0.0 <= ps <= hs + 1e-9):
+            raise InputError("controller.preview_s", preview_s,
+                             f"must be within 0..horizon_s = {hs} s")
+        self.horizon_s, self.preview_s = hs, ps
+        self.model = model
+        self.weights = MpcWeights() if weights is None else weights
+        self.gust = gust if gust is not None else linearise_gust_at_drogue(
+            model.plant, model.x_eq, model.u_trim_deg)
+        self.u0 = np.asarray(model.u_trim_deg, float).copy()
+        self._Tm = model.C_pv
+        Ti = np.linalg.inv(self._Tm)
+        self._C_ab = model.C[4:6] @ Ti  # alpha, beta per joint state
+        self._D_ab = model.D[4:6]
+        self._Cg_ed = self.gust.C_g[:, 1:3]
+        from ..dynamics import chain
+        from ..dynamics.integrate import state_derivative
+
+        _, dg = state_derivative(model.plant, 0.0, model.x_eq, self.u0, "stick")
+        self._ab_eq = np.array([dg[chain.D_ALPHA], dg[chain.D_BETA]])
+        self._cache: dict = {}
+        self.solve_times_s: list[float] = []
+        self.n_fallback = 0
+        self.n_inaccurate = 0
+        self.n_clipped = 0  # solutions moved by more than 1e-6 deg onto a constraint
+        self._setup = None
+
+    # ------------------------------------------------------------ set-up
+    def _problem(self, tau_s: float, rate: float, travel: tuple[float, float]):
+        key = (tau_s, rate, travel)
+        if key not in self._cache:
+            import osqp
+
+            pred = prediction_model(self.model, self.gust, self.period_s, tau_s)
+            lead = tau_s * rate if tau_s > 0.0 and math.isfinite(rate) else None
+            u0 = float(self.u0[0])  # equal struts (reset checks)
+            qp = build_qp(pred, self.weights, self.n_steps,
+                          (travel[0] - u0, travel[1] - u0), lead)
+            solver = osqp.OSQP()
+            solver.setup(P=qp.P, q=np.zeros(qp.n_var), A=qp.A, l=qp.l0, u=qp.u0,
+                         verbose=False, eps_abs=1e-6, eps_rel=1e-6, max_iter=20000,
+                         polish=True, warm_starting=True)
+            self._cache[key] = (pred, qp, solver)
+        return self._cache[key]
+
+    def reset(self, ctx: ControllerContext) -> None:
+        """Build (or reuse) the QP for the context's actuators and travel; clear the state."""
+        if np.ptp(self.u0) != 0.0:
+            raise InputError("controller.design_model", self.u0.tolist(),
+                             "the MPC's model must be linearised at equal struts")
+        tau = float(ctx.actuator_tau_s)
+        self._tau, self._rate = tau, float(ctx.actuator_rate_deg_s)
+        self._travel = (float(ctx.travel_deg[0]), float(ctx.travel_deg[1]))
+        self.pred, self.qp, self.solver = self._problem(tau, self._rate, self._travel)
+        self._r = (np.asarray(ctx.reference_ned_m, float) - self.model.joint_eq_ned_m)[1:3]
+        self._ref = np.asarray(ctx.reference_ned_m, float).copy()
+        self._series = ctx.extras.get("gust_series") if self.preview_s > 0.0 else None
+        if self.preview_s > 0.0 and self._series is None:
+            raise InputError("controller.preview_s", self.preview_s,
+                             "gust preview needs a gust record (turbulence.intensity != none)")
+        sc = ctx.extras.get("scenario")
+        self._frozen = sc is not None and getattr(sc.turbulence, "mode", "uniform") == "frozen"
+        self._d = np.zeros(2)
+        self._last = None  # (x, du_cmd, g) of the previous sample
+        self._plan = None
+        self.solve_times_s = []
+        self.n_fallback = self.n_inaccurate = self.n_clipped = 0
+        self._L = 1.0 - math.exp(-self.period_s / self.weights.disturbance_time_s)
+        self._Ed_pinv = np.linalg.pinv(self.pred.Ed)
+
+    # ------------------------------------------------------------ pieces
+    def state_of(self, meas: Measurement) -> np.ndarray:
+        """The prediction model's state of a measurement."""
+        rj = np.asarray(meas.joint_error_ned_m, float) + self._ref - self.model.joint_eq_ned_m
+        y = np.array([rj[1], rj[2], meas.joint_velocity_ned_mps[1],
+                      meas.joint_velocity_ned_mps[2]])
+        if self.pred.lagged:
+            return np.concatenate([y, np.asarray(meas.actuator_deg, float) - self.u0])
+        return y
+
+    def gust_from_air_data(self, meas: Measurement, x: np.ndarray) -> np.ndarray:
+        """(g_N = 0, g_E, g_D) [m/s]: measured alpha, beta minus their kinematic part."""
+        ab = np.array([meas.alpha_rad, meas.beta_rad]) - self._ab_eq - self._C_ab @ x[:4] \
+            - self._D_ab @ (np.asarray(meas.actuator_deg, float) - self.u0)
+        g = np.zeros(3)
+        g[1:3] = np.linalg.solve(self._Cg_ed, ab)
+        return g
+
+    def _record(self, t: np.ndarray, r_north_m: float) -> np.ndarray:
+        return self._series.at(t, r_north_m, frozen=self._frozen)
+
+    def gust_sequence(self, t_s: float, meas: Measurement, x: np.ndarray) -> np.ndarray:
+        """(N, 3) gust per prediction interval (module docstring)."""
+        N, T = self.n_steps, self.period_s
+        g_now = self.gust_from_air_data(meas, x)
+        g = np.tile(g_now, (N, 1))
+        if self.preview_s > 0.0:
+            s = np.minimum((np.arange(N) + 0.5) * T, self.preview_s)
+            rn = float(meas.joint_ned_m[0])
+            rec = self._record(t_s + s, rn)
+            rec0 = self._record(np.array([t_s]), rn)[0]
+            g[:, 1:3] += rec[:, 1:3] - rec0[1:3]
+            g[:, 0] = rec[:, 0]
+        return g
+
+    def unconstrained_move(self, x: np.ndarray, du_prev: np.ndarray, w_c: np.ndarray
+                           ) -> np.ndarray:
+        """The infinite-horizon LQR command (deviation) of a constant disturbance ``w_c``."""
+        xs, us = self.pred.steady_state(self._r, w_c)
+        z = np.concatenate([x - xs[0], du_prev - us[0]])
+        return du_prev - self.qp.K_term @ z
+
+    # ------------------------------------------------------------ the step
+    def step(self, t_s: float, meas: Measurement) -> np.ndarray:
+        """The command [deg] at sample ``t_s``."""
+        pred, qp = self.pred, self.qp
+        N, n, m = qp.N, qp.n, qp.m
+        x = self.state_of(meas)
+        du_prev = np.asarray(meas.u_cmd_prev_deg, float) - self.u0
+        if self._last is not None:  # disturbance observer on the one-step residual
+            x1, du1, g1 = self._last
+            res = x - (pred.Ad @ x1 + pred.Bd @ du1 + pred.Gd @ g1 + pred.Ed @ self._d)
+            self._d = self._d + self._L * (self._Ed_pinv @ res)
+        g = self.gust_sequence(t_s, meas, x)
+        w_d = g @ pred.Gd.T + pred.Ed @ self._d  # (N, n)
+        w_c = g @ pred.Gc.T + pred.Ec @ self._d
+        xs, us = pred._ss(np.tile(self._r, (N, 1)), w_c)
+        vt = np.zeros(qp.n_var)
+        vt[n:(N + 1) * n] = xs.reshape(-1)  # x_k's target: the interval before it
+        vt[(N + 1) * n:] = us.reshape(-1)
+        q = -2.0 * (qp.Ht @ vt)
+        q[qp.u_index(0)] -= 2.0 * qp.R @ du_prev
+        lo, hi = qp.l0.copy(), qp.u0.copy()
+        lo[0:n] = hi[0:n] = x
+        lo[n:(N + 1) * n] = hi[n:(N + 1) * n] = w_d.reshape(-1)
+        self.solver.update(q=q, l=lo, u=hi)
+        t0 = time.perf_counter()
+        r = self.solver.solve()
+        self.solve_times_s.append(time.perf_counter() - t0)
+        import osqp
+
+        st = r.info.status_val
+        ok = st in (osqp.SolverStatus.OSQP_SOLVED, osqp.SolverStatus.OSQP_SOLVED_INACCURATE)
+        if ok and r.x is not None and np.all(np.isfinite(r.x)):
+            if st != osqp.SolverStatus.OSQP_SOLVED:
+                self.n_inaccurate += 1
+            du = r.x[qp.u_index(0)].copy()
+            self._plan = r.x[(N + 1) * n:].reshape(N, m).copy()
+        else:
+            self.n_fallback += 1
+            if self._plan is not None and self._plan.shape[0] > 1:
+                self._plan = self._plan[1:]
+                du = self._plan[0].copy()
+            else:
+                du = self.unconstrained_move(x, du_prev, w_c[0])
+        u = self._enforce(du + self.u0, meas)
+        self._last = (x, u - self.u0, g[0])
+        return u
+
+    def _enforce(self, u: np.ndarray, meas: Measurement) -> np.ndarray:
+        """The hard constraints, exactly (the solver meets them to its tolerance)."""
+        lo = np.full(4, self._travel[0])
+        hi = np.full(4, self._travel[1])
+        if self.pred.lagged and math.isfinite(self._rate):
+            a = np.asarray(meas.actuator_deg, float)
+            lead = self._tau * self._rate
+            lo, hi = np.maximum(lo, a - lead), np.minimum(hi, a + lead)
+        uc = np.clip(u, lo, hi)
+        if np.any(np.abs(uc - u) > 1e-6):
+            self.n_clipped += 1
+        return uc
+
+    def diagnostics(self) -> dict:
+        """Solve-time statistics [s] and counts of fallbacks, inaccurate solves, clips."""
+        ts = np.asarray(self.solve_times_s)
+        return {"n_solves": int(ts.size),
+                "solve_time_median_s": float(np.median(ts)) if ts.size else float("nan"),
+                "solve_time_max_s": float(ts.max()) if ts.size else float("nan"),
+                "n_fallback": self.n_fallback, "n_inaccurate": self.n_inaccurate,
+                "n_clipped": self.n_clipped}
+
+
+__all__ = ["MpcController", "MpcWeights", "PredictionModel", "MpcQp", "prediction_model",
+           "build_qp", "MIN_HORIZON_S", "MAX_HORIZON_S"]
