@@ -54,6 +54,11 @@ from .gust_model import GustInputModel, linearise_gust_at_drogue
 from .hose_design import POSITION_TOLERANCE_M, TRAVEL_BELOW_HOLE9_DEG, HoseLinearModel
 from .lqr import augment_with_lag, zoh
 
+# tolerances: 1e-3 (OSQP's default) changes the closed-loop errors by < 3 mm against 1e-6
+# with polishing (bandwidth-50 and worst case, seeds 1-4) at a quarter of the solve time; the
+# returned command is then clipped exactly onto the hard constraints (n_clipped counts it)
+OSQP_SETTINGS = {"verbose": False, "eps_abs": 1e-3, "eps_rel": 1e-3, "max_iter": 4000,
+                 "polish": False, "warm_starting": True}
 MIN_HORIZON_S = 2.0  # at least 20 steps of 0.1 s
 MAX_HORIZON_S = 10.0
 
@@ -262,11 +267,17 @@ class MpcController:
         Bryson scales.
     gust : GustInputModel, optional
         The gust input (default: ``gust_model.linearise_gust_at_drogue`` on the model).
+    osqp_settings : dict, optional
+        Overrides of ``OSQP_SETTINGS``.
+
+    Attributes (diagnostics, per run): ``solve_times_s``, ``iterations``, ``n_fallback``
+    (failed solves), ``n_inaccurate``, ``n_clipped`` (``diagnostics()`` summarises them).
     """
 
     def __init__(self, model: HoseLinearModel, horizon_s: float = 2.0, preview_s: float = 0.0,
                  period_s: float = 0.1, weights: MpcWeights | None = None,
-                 gust: GustInputModel | None = None) -> None:
+                 gust: GustInputModel | None = None, osqp_settings: dict | None = None
+                 ) -> None:
         self.period_s = check_positive("controller.period_s", period_s, "s")
         hs = float(horizon_s)
         if not (math.isfinite(hs) and MIN_HORIZON_S - 1e-9 <= hs <= MAX_HORIZON_S):
@@ -300,8 +311,8 @@ class MpcController:
         self.solve_times_s: list[float] = []
         self.n_fallback = 0
         self.n_inaccurate = 0
-        self.n_clipped = 0  # solutions moved by more than 1e-6 deg onto a constraint
-        self._setup = None
+        self.n_clipped = 0  # solutions moved by more than 1e-3 deg onto a constraint
+        self.osqp_settings = {**OSQP_SETTINGS, **(osqp_settings or {})}
 
     # ------------------------------------------------------------ set-up
     def _problem(self, tau_s: float, rate: float, travel: tuple[float, float]):
@@ -316,8 +327,7 @@ class MpcController:
                           (travel[0] - u0, travel[1] - u0), lead)
             solver = osqp.OSQP()
             solver.setup(P=qp.P, q=np.zeros(qp.n_var), A=qp.A, l=qp.l0, u=qp.u0,
-                         verbose=False, eps_abs=1e-6, eps_rel=1e-6, max_iter=20000,
-                         polish=True, warm_starting=True)
+                         **self.osqp_settings)
             self._cache[key] = (pred, qp, solver)
         return self._cache[key]
 
@@ -343,6 +353,14 @@ class MpcController:
         self._plan = None
         self.solve_times_s = []
         self.n_fallback = self.n_inaccurate = self.n_clipped = 0
+        self.iterations: list[int] = []
+        self._warm = None
+        N, n, m = self.qp.N, self.qp.n, self.qp.m
+        # dual blocks: x_0 and dynamics ((N + 1) n rows: stages of n), travel (N m), rate
+        self._row_blocks = [(N + 1) * n, (N + 1) * n + N * m][: 2 if self.pred.lagged and
+                                                                 self.qp.A.shape[0] >
+                                                                 (N + 1) * n + N * m else 1]
+        self._row_sizes = [n, m, m][: len(self._row_blocks) + 1]
         self._L = 1.0 - math.exp(-self.period_s / self.weights.disturbance_time_s)
         self._Ed_pinv = np.linalg.pinv(self.pred.Ed)
 
@@ -412,6 +430,8 @@ class MpcController:
         lo[0:n] = hi[0:n] = x
         lo[n:(N + 1) * n] = hi[n:(N + 1) * n] = w_d.reshape(-1)
         self.solver.update(q=q, l=lo, u=hi)
+        if self._warm is not None:
+            self.solver.warm_start(x=self._warm[0], y=self._warm[1])
         t0 = time.perf_counter()
         r = self.solver.solve()
         self.solve_times_s.append(time.perf_counter() - t0)
@@ -424,6 +444,9 @@ class MpcController:
                 self.n_inaccurate += 1
             du = r.x[qp.u_index(0)].copy()
             self._plan = r.x[(N + 1) * n:].reshape(N, m).copy()
+            self._warm = (self._shift(r.x, [(N + 1) * n], [n, m]),
+                          self._shift(r.y, self._row_blocks, self._row_sizes))
+            self.iterations.append(int(r.info.iter))
         else:
             self.n_fallback += 1
             if self._plan is not None and self._plan.shape[0] > 1:
@@ -435,6 +458,17 @@ class MpcController:
         self._last = (x, u - self.u0, g[0])
         return u
 
+    @staticmethod
+    def _shift(v: np.ndarray, starts: list[int], sizes: list[int]) -> np.ndarray:
+        """A solution one step on: each block of stage vectors moved up, the last repeated
+        (the warm start of the next sample)."""
+        out = v.copy()
+        bounds = [0] + list(starts) + [v.size]
+        for b0, b1, s in zip(bounds[:-1], bounds[1:], sizes, strict=True):
+            if b1 - b0 > s:
+                out[b0:b1 - s] = v[b0 + s:b1]
+        return out
+
     def _enforce(self, u: np.ndarray, meas: Measurement) -> np.ndarray:
         """The hard constraints, exactly (the solver meets them to its tolerance)."""
         lo = np.full(4, self._travel[0])
@@ -444,7 +478,7 @@ class MpcController:
             lead = self._tau * self._rate
             lo, hi = np.maximum(lo, a - lead), np.minimum(hi, a + lead)
         uc = np.clip(u, lo, hi)
-        if np.any(np.abs(uc - u) > 1e-6):
+        if np.any(np.abs(uc - u) > 1e-3):
             self.n_clipped += 1
         return uc
 
@@ -455,7 +489,8 @@ class MpcController:
                 "solve_time_median_s": float(np.median(ts)) if ts.size else float("nan"),
                 "solve_time_max_s": float(ts.max()) if ts.size else float("nan"),
                 "n_fallback": self.n_fallback, "n_inaccurate": self.n_inaccurate,
-                "n_clipped": self.n_clipped}
+                "n_clipped": self.n_clipped,
+                "iterations_max": max(self.iterations) if self.iterations else 0}
 
 
 __all__ = ["MpcController", "MpcWeights", "PredictionModel", "MpcQp", "prediction_model",
