@@ -58,7 +58,8 @@ from .lqr import augment_with_lag, zoh
 # with polishing (bandwidth-50 and worst case, seeds 1-4) at a quarter of the solve time; the
 # returned command is then clipped exactly onto the hard constraints (n_clipped counts it)
 OSQP_SETTINGS = {"verbose": False, "eps_abs": 1e-3, "eps_rel": 1e-3, "max_iter": 4000,
-                 "polish": False, "warm_starting": True}
+                 "polishing": False, "warm_starting": True}
+SLIP_RATE_TOL_RAD_S = 0.05  # 3 deg/s of drogue rate beyond the locked drogue's: slipping
 MIN_HORIZON_S = 2.0  # at least 20 steps of 0.1 s
 MAX_HORIZON_S = 10.0
 
@@ -301,6 +302,7 @@ class MpcController:
         Ti = np.linalg.inv(self._Tm)
         self._C_ab = model.C[4:6] @ Ti  # alpha, beta per joint state
         self._D_ab = model.D[4:6]
+        self._C_qr = model.C[6:8] @ Ti  # drogue q, r of the locked drogue per joint state
         self._Cg_ed = self.gust.C_g[:, 1:3]
         from ..dynamics import chain
         from ..dynamics.integrate import state_derivative
@@ -355,6 +357,8 @@ class MpcController:
         self.n_fallback = self.n_inaccurate = self.n_clipped = 0
         self.iterations: list[int] = []
         self._warm = None
+        self.n_slip = 0
+        self._g_trusted = np.zeros(3)
         N, n, m = self.qp.N, self.qp.n, self.qp.m
         # dual blocks: x_0 and dynamics ((N + 1) n rows: stages of n), travel (N m), rate
         self._row_blocks = [(N + 1) * n, (N + 1) * n + N * m][: 2 if self.pred.lagged and
@@ -375,11 +379,22 @@ class MpcController:
         return y
 
     def gust_from_air_data(self, meas: Measurement, x: np.ndarray) -> np.ndarray:
-        """(g_N = 0, g_E, g_D) [m/s]: measured alpha, beta minus their kinematic part."""
+        """(g_N = 0, g_E, g_D) [m/s]: measured alpha, beta minus their kinematic part.
+
+        The kinematic part assumes the drogue locked to the link (the stuck joint). When the
+        measured drogue rates q, r depart from the locked ones by more than
+        ``SLIP_RATE_TOL_RAD_S`` the joint is slipping, the drogue's own pitch and yaw would
+        be read as gust (a fast loop through the struts that the model does not contain),
+        and the last estimate of a stuck sample is held instead (``n_slip`` counts it)."""
+        qr = np.asarray(meas.omega_body_rad_s, float)[1:3]
+        if np.abs(qr - self._C_qr @ x[:4]).max() > SLIP_RATE_TOL_RAD_S:
+            self.n_slip += 1
+            return self._g_trusted.copy()
         ab = np.array([meas.alpha_rad, meas.beta_rad]) - self._ab_eq - self._C_ab @ x[:4] \
             - self._D_ab @ (np.asarray(meas.actuator_deg, float) - self.u0)
         g = np.zeros(3)
         g[1:3] = np.linalg.solve(self._Cg_ed, ab)
+        self._g_trusted = g
         return g
 
     def _record(self, t: np.ndarray, r_north_m: float) -> np.ndarray:
@@ -489,7 +504,7 @@ class MpcController:
                 "solve_time_median_s": float(np.median(ts)) if ts.size else float("nan"),
                 "solve_time_max_s": float(ts.max()) if ts.size else float("nan"),
                 "n_fallback": self.n_fallback, "n_inaccurate": self.n_inaccurate,
-                "n_clipped": self.n_clipped,
+                "n_clipped": self.n_clipped, "n_slip": self.n_slip,
                 "iterations_max": max(self.iterations) if self.iterations else 0}
 
 
