@@ -22,8 +22,12 @@ import scipy.linalg as sla
 import paradrogue as pd
 from paradrogue.control.mpc import MpcController
 from paradrogue.protocols import ControllerContext, Measurement
-from paradrogue.scenarios.run import mpc_controller_for, prepare, resolve_scenario, \
-    simulate_prepared
+from paradrogue.scenarios.run import (
+    mpc_controller_for,
+    prepare,
+    resolve_scenario,
+    simulate_prepared,
+)
 
 TIGHT = {"eps_abs": 1e-9, "eps_rel": 1e-9, "polishing": True, "max_iter": 100000}
 
