@@ -448,7 +448,7 @@ class MpcController:
         if self._warm is not None:
             self.solver.warm_start(x=self._warm[0], y=self._warm[1])
         t0 = time.perf_counter()
-        r = self.solver.solve()
+        r = self.solver.solve(raise_error=False)
         self.solve_times_s.append(time.perf_counter() - t0)
         import osqp
 
