@@ -1,0 +1,295 @@
+"""Station keeping at the physical limit (beyond the paper; docs/closed_loop.md): every
+controller of the project against the clairvoyant bound, per case and seed.
+
+Cases (the paper's closed-loop studies, Sec. IV):
+
+- ``worst-case``: Fig. 12, 1 m offset, moderate turbulence, the F-18 approach, ideal actuators;
+- ``worst-case-15``: the same with 15 deg/s actuators (the paper: "15 deg/s suffices");
+- ``bandwidth-50`` / ``-25`` / ``-10``: light turbulence and the forebody with lagged,
+  rate-limited actuators (the paper: 5 cm, more slowly at 10 deg/s).
+
+Designs: the paper's LQR (``lqr-paper``, ``-lag`` with lagged actuators), the hose LQR
+(``lqr-hose(-lag)``), the constraint-aware MPC (``mpc``) and the fast compiled option
+(``lqr-ff(-lag)``). Figures of merit: RMS and max of |e| over t >= 5 s
+(``rms_error_after_5s_m``, ``max_error_after_5s_m``), medians over seeds of the per-seed
+figures. The bound (``studies.bound``) is the smallest error an open-loop command sequence
+reaches with the whole gust and forebody record known in advance: no causal controller can
+do better, so the gap to it is what better control could still buy.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError
+from ..metrics import HOLD_TOLERANCE_M
+
+CASES: dict[str, tuple[str, float | None]] = {
+    "worst-case": ("worst-case", None),
+    "worst-case-15": ("worst-case", 15.0),
+    "bandwidth-50": ("bandwidth-50", None),
+    "bandwidth-25": ("bandwidth-25", None),
+    "bandwidth-10": ("bandwidth-10", None),
+}
+# issue 17's targets (medians of seeds 1-6, after 5 s): (RMS, max) [m], None = no target
+TARGETS: dict[str, tuple[float | None, float | None]] = {
+    "worst-case": (0.08, 0.35),
+    "worst-case-15": (0.15, None),
+    "bandwidth-50": (0.02, 0.05),
+    "bandwidth-25": (0.04, None),
+    "bandwidth-10": (0.10, 0.25),
+}
+PAPER_CLAIMS = {
+    "worst-case": "within 5 cm within 5 s (Fig. 12)",
+    "worst-case-15": "15 deg/s suffices for the worst case",
+    "bandwidth-50": "settles within 5 cm (light turbulence + forebody)",
+    "bandwidth-25": "settles within 5 cm",
+    "bandwidth-10": "still settles within 5 cm, more slowly",
+}
+DESIGN_FAMILIES = ("lqr-paper", "lqr-hose", "mpc", "lqr-ff")
+SEEDS = (1, 2, 3, 4, 5, 6)
+
+
+def case_scenario(case: str):
+    """The scenario of a case (module docstring)."""
+    from ..scenarios.overrides import with_rate_limit
+    from ..scenarios.run import resolve_scenario
+
+    if case not in CASES:
+        raise InputError("case", case, f"must be one of {', '.join(CASES)}")
+    name, rate = CASES[case]
+    sc = resolve_scenario(name)
+    return sc if rate is None else with_rate_limit(sc, rate)
+
+
+def design_name(family: str, lagged: bool) -> str:
+    """The design of a family for ideal or lagged actuators (MPC handles both)."""
+    if family not in DESIGN_FAMILIES:
+        raise InputError("design", family, f"must be one of {', '.join(DESIGN_FAMILIES)}")
+    if family == "mpc" or not lagged:
+        return family
+    return f"{family}-lag"
+
+
+def case_with_design(case: str, family: str, turbulence_scale: float = 1.0):
+    """The case's scenario flown by ``family`` (``turbulence_scale`` multiplies the record)."""
+    from ..scenarios.overrides import with_design
+
+    sc = case_scenario(case)
+    sc = with_design(sc, design_name(family, sc.actuators.dynamics != "ideal"))
+    if turbulence_scale != 1.0:
+        sc = sc.with_changes({"turbulence": {"scale": float(turbulence_scale)}})
+    return sc
+
+
+def run_metrics(sc, seed: int, overrides: dict | None = None) -> dict[str, Any]:
+    """The metrics of one run of ``sc`` (scenarios.run.prepare with campaign overrides)."""
+    from ..metrics import metrics
+    from ..scenarios.run import prepare, simulate_prepared
+
+    res, wall = simulate_prepared(prepare(sc, int(seed), None, overrides))
+    m = metrics(res)
+    m["wall_time_s"] = wall
+    return m
+
+
+def _median(v: Sequence[float | None]) -> float | None:
+    x = [a for a in v if a is not None and math.isfinite(a)]
+    return float(np.median(x)) if x else None
+
+
+def controller_runs(case: str, seeds: Sequence[int] = SEEDS,
+                    families: Sequence[str] = DESIGN_FAMILIES, turbulence_scale: float = 1.0,
+                    progress: Callable[[str], None] | None = None
+                    ) -> dict[str, list[dict[str, Any]]]:
+    """Per design family, the per-seed metrics of ``case``."""
+    out = {}
+    for fam in families:
+        sc = case_with_design(case, fam, turbulence_scale)
+        if progress is not None:
+            progress(f"{case} {fam}")
+        out[fam] = [run_metrics(sc, s) for s in seeds]
+    return out
+
+
+def bound_runs(case: str, seeds: Sequence[int] = SEEDS, turbulence_scale: float = 1.0,
+               progress: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
+    """The clairvoyant bound (both variants) of ``case`` per seed (studies.bound)."""
+    from .bound import bound_summary
+
+    sc = case_scenario(case)
+    if turbulence_scale != 1.0:
+        sc = sc.with_changes({"turbulence": {"scale": float(turbulence_scale)}})
+    out = []
+    for s in seeds:
+        if progress is not None:
+            progress(f"{case} bound seed {s}")
+        b = bound_summary(sc, s)
+        b.pop("variants", None)
+        out.append(b)
+    return out
+
+
+def summarise(runs: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """Medians of the per-seed RMS and max after 5 s, and the hold fraction (max <= 5 cm)."""
+    mx = [r["max_error_after_5s_m"] for r in runs]
+    return {"median_rms_error_after_5s_m": _median([r["rms_error_after_5s_m"] for r in runs]),
+            "median_max_error_after_5s_m": _median(mx),
+            "hold_fraction": float(np.mean([m is not None and m <= HOLD_TOLERANCE_M
+                                            for m in mx])) if mx else None,
+            "n": len(runs)}
+
+
+def verdict(case: str, best: dict[str, Any], bound: dict[str, Any] | None) -> str:
+    """The case's verdict against issue 17's targets, with the bound's reading."""
+    t_rms, t_max = TARGETS[case]
+    parts = []
+    met = True
+    if t_rms is not None:
+        ok = best["median_rms_error_after_5s_m"] <= t_rms
+        met &= ok
+        parts.append(f"RMS {'met' if ok else 'missed'}")
+    if t_max is not None:
+        ok = best["median_max_error_after_5s_m"] <= t_max
+        met &= ok
+        parts.append(f"max {'met' if ok else 'missed'}")
+    if bound is not None and not met:
+        b_rms = bound.get("median_rms_error_after_5s_m")
+        b_max = bound.get("median_max_error_after_5s_m")
+        impossible = (t_rms is not None and b_rms is not None and b_rms > t_rms) or \
+            (t_max is not None and b_max is not None and b_max > t_max)
+        parts.append("the bound is above the target: physically out of reach" if impossible
+                     else "the bound is below the target: reachable with foresight")
+    return ", ".join(parts)
+
+
+def station_keeping_table(seeds: Sequence[int] = SEEDS, cases: Sequence[str] = tuple(CASES),
+                          families: Sequence[str] = DESIGN_FAMILIES, with_bound: bool = True,
+                          progress: Callable[[str], None] | None = None) -> list[dict]:
+    """One row per case: the paper's claim, the targets, the bound and every design (medians
+    of per-seed figures), the per-seed gap of each design to the bound, the verdict of the
+    best design (the smallest median RMS)."""
+    rows = []
+    for case in cases:
+        runs = controller_runs(case, seeds, families, progress=progress)
+        designs = {f: summarise(r) for f, r in runs.items()}
+        row: dict[str, Any] = {"case": case, "paper_claim": PAPER_CLAIMS[case],
+                               "target_rms_m": TARGETS[case][0],
+                               "target_max_m": TARGETS[case][1], "seeds": list(seeds),
+                               "designs": designs,
+                               "per_seed": {f: [{"seed": s, "rms": r["rms_error_after_5s_m"],
+                                                 "max": r["max_error_after_5s_m"]}
+                                                for s, r in zip(seeds, rr, strict=True)]
+                                            for f, rr in runs.items()}}
+        bound = None
+        if with_bound:
+            b = bound_runs(case, seeds, progress=progress)
+            bound = {"median_rms_error_after_5s_m": _median([x["rms_error_after_5s_m"]
+                                                             for x in b]),
+                     "median_max_error_after_5s_m": _median([x["max_error_after_5s_m"]
+                                                             for x in b]),
+                     "per_seed": [{"seed": s, "rms": x["rms_error_after_5s_m"],
+                                   "max": x["max_error_after_5s_m"],
+                                   "predicted_rms": x["predicted_rms_error_after_5s_m"],
+                                   "converged": x["converged"], "solve_time_s":
+                                   x["solve_time_s"]} for s, x in zip(seeds, b, strict=True)]}
+            row["gap_rms_m"] = {f: [r["rms_error_after_5s_m"] - x["rms_error_after_5s_m"]
+                                    for r, x in zip(rr, b, strict=True)]
+                                for f, rr in runs.items()}
+        row["bound"] = bound
+        best = min(designs, key=lambda f: designs[f]["median_rms_error_after_5s_m"])
+        row["best_design"] = best
+        row["verdict"] = verdict(case, designs[best], bound)
+        rows.append(row)
+    return rows
+
+
+def turbulence_scale_sweep(scales: Sequence[float] = (0.1, 0.25, 0.5, 0.75, 1.0, 1.5),
+                           seeds: Sequence[int] = SEEDS, case: str = "worst-case",
+                           families: Sequence[str] = DESIGN_FAMILIES, with_bound: bool = True,
+                           progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Median RMS / max after 5 s against the turbulence scale (the record times s) for the
+    bound and each design."""
+    rows = []
+    for s in scales:
+        runs = controller_runs(case, seeds, families, s, progress)
+        row = {"turbulence_scale": float(s), "designs": {f: summarise(r)
+                                                         for f, r in runs.items()}}
+        if with_bound:
+            b = bound_runs(case, seeds, s, progress)
+            row["bound"] = {"median_rms_error_after_5s_m": _median(
+                [x["rms_error_after_5s_m"] for x in b]), "median_max_error_after_5s_m":
+                _median([x["max_error_after_5s_m"] for x in b])}
+        rows.append(row)
+    return {"case": case, "seeds": list(seeds), "rows": rows}
+
+
+def preview_study(previews_s: Sequence[float] = (0.0, 0.45, 2.0), seeds: Sequence[int] = SEEDS,
+                  case: str = "worst-case") -> list[dict[str, Any]]:
+    """MPC with ``p`` seconds of gust foresight (0; 0.45 s, the hose transit of frozen
+    turbulence a tanker air-data sensor could measure; the whole 2 s horizon)."""
+    out = []
+    for p in previews_s:
+        sc = case_with_design(case, "mpc").with_changes({"controller": {"preview_s": float(p)}})
+        runs = [run_metrics(sc, s) for s in seeds]
+        out.append({"preview_s": float(p), **summarise(runs),
+                    "per_seed_max_m": [r["max_error_after_5s_m"] for r in runs]})
+    return out
+
+
+def wilson_interval(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion k / n (95 % by default)."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    d = 1.0 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+def median_interval(x: Sequence[float], n_boot: int = 2000, seed: int = 0
+                    ) -> tuple[float, float]:
+    """Bootstrap 95 % interval of the median (percentile method, fixed seed)."""
+    a = np.asarray([v for v in x if v is not None], float)
+    if a.size == 0:
+        return (math.nan, math.nan)
+    rng = np.random.default_rng(seed)
+    meds = np.median(rng.choice(a, size=(n_boot, a.size), replace=True), axis=1)
+    return (float(np.percentile(meds, 2.5)), float(np.percentile(meds, 97.5)))
+
+
+def lag_mismatch_sweep(factors: Sequence[float] = (0.5, 0.75, 1.0, 1.25, 1.5),
+                       seeds: Sequence[int] = tuple(range(1, 21)), case: str = "bandwidth-25",
+                       families: Sequence[str] = ("mpc", "lqr-ff"),
+                       progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """The plant's actuator lag ``factor`` x the design's (the paper leaves robustness to its
+    lag assumption to future work): per design and factor, P(hold 5 cm after 5 s) with the
+    Wilson interval and the median max error after 5 s with a bootstrap interval."""
+    rows = []
+    for fam in families:
+        sc = case_with_design(case, fam)
+        for f in factors:
+            if progress is not None:
+                progress(f"{case} {fam} lag x{f:g}")
+            runs = [run_metrics(sc, s, {"actuator_tau_mismatch": float(f)}) for s in seeds]
+            mx = [r["max_error_after_5s_m"] for r in runs]
+            k = sum(m <= HOLD_TOLERANCE_M for m in mx)
+            rows.append({"design": fam, "lag_factor": float(f), "n": len(mx),
+                         "hold_probability": k / len(mx),
+                         "hold_interval": wilson_interval(k, len(mx)),
+                         "median_max_error_after_5s_m": float(np.median(mx)),
+                         "median_interval_m": median_interval(mx),
+                         "median_rms_error_after_5s_m": float(np.median(
+                             [r["rms_error_after_5s_m"] for r in runs]))})
+    return {"case": case, "seeds": list(seeds), "rows": rows}
+
+
+__all__ = ["CASES", "TARGETS", "PAPER_CLAIMS", "DESIGN_FAMILIES", "SEEDS", "case_scenario",
+           "design_name", "case_with_design", "run_metrics", "controller_runs", "bound_runs",
+           "summarise", "verdict", "station_keeping_table", "turbulence_scale_sweep",
+           "preview_study", "wilson_interval", "median_interval", "lag_mismatch_sweep"]
