@@ -68,3 +68,24 @@ def robustness_figure(studies: list[dict[str, Any]]):
     ax1.grid(True, axis="x", alpha=0.3)
     fig.tight_layout()
     return fig
+
+
+def station_keeping_scale(sweep: dict[str, Any]):
+    """Median RMS (left) and max (right) of |e| after 5 s against the turbulence scale, for
+    the clairvoyant bound and each design (studies.station_keeping.turbulence_scale_sweep)."""
+    fig, axs = new_figure(1, 2, figsize=(10, 3.8))
+    rows = sweep["rows"]
+    s = [r["turbulence_scale"] for r in rows]
+    for k, (key, lab) in enumerate((("median_rms_error_after_5s_m", "RMS"),
+                                    ("median_max_error_after_5s_m", "max"))):
+        ax = axs[k]
+        if "bound" in rows[0]:
+            ax.plot(s, [r["bound"][key] for r in rows], "k-", lw=2, label="clairvoyant bound")
+        for fam in rows[0]["designs"]:
+            ax.plot(s, [r["designs"][fam][key] for r in rows], "o-", label=fam)
+        ax.axhline(0.05, color="k", ls=":", label="5 cm")
+        ax.set(xlabel="turbulence scale (x moderate record)", ylabel=f"median {lab} of |e| "
+               "after 5 s [m]", yscale="log", title=f"{sweep['case']}: {lab} error")
+        ax.grid(True, alpha=0.3)
+    axs[0].legend(fontsize=8)
+    return fig

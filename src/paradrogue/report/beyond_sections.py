@@ -249,3 +249,114 @@ def estimation_section(ctx: Context) -> Section:
     return Section("estimation", "", text=text, numbers=numbers, claims=claims,
                    figures=[make_figure("estimation", "Error after 5 s against the position "
                                         "sensor's noise", estimation_figure(res))])
+
+
+def station_keeping_section(ctx: Context) -> Section:
+    """Beyond the paper: every controller against the clairvoyant bound per case (issue 17):
+    the table of medians, the gap per seed, the error against the turbulence scale, the
+    preview study and the lag-mismatch robustness of MPC and lqr-ff."""
+    from ..plots.beyond import station_keeping_scale
+    from ..studies import station_keeping as sk
+    from .model import Table
+
+    first = ctx.seed("station_keeping", 1)
+    seeds = tuple(range(first, first + (2 if ctx.quick else 6)))
+    cases = ("worst-case", "bandwidth-50") if ctx.quick else tuple(sk.CASES)
+    bound_cases = ("worst-case",) if ctx.quick else tuple(sk.CASES)
+    scales = (0.25, 1.0) if ctx.quick else (0.1, 0.25, 0.5, 0.75, 1.0, 1.5)
+    lag_seeds = tuple(range(first, first + (4 if ctx.quick else 20)))
+    lag_factors = (0.5, 1.5) if ctx.quick else (0.5, 0.75, 1.0, 1.25, 1.5)
+    rows = [sk.station_keeping_table(seeds, (c,), with_bound=c in bound_cases)[0]
+            for c in cases]
+    sweep = sk.turbulence_scale_sweep(scales, seeds[:2] if ctx.quick else seeds,
+                                      with_bound=not ctx.quick)
+    preview = sk.preview_study(seeds=seeds)
+    lag = sk.lag_mismatch_sweep(lag_factors, lag_seeds)
+    ctx.config["station_keeping"] = {"seeds": list(seeds), "cases": list(cases),
+                                     "bound_cases": list(bound_cases),
+                                     "turbulence_scales": list(scales),
+                                     "lag_mismatch_seeds": list(lag_seeds),
+                                     "lag_factors": list(lag_factors)}
+
+    def cell(d):
+        return f"{d['median_rms_error_after_5s_m']:.3f} / {d['median_max_error_after_5s_m']:.3f}"
+
+    def target(r):
+        t_rms, t_max = r["target_rms_m"], r["target_max_m"]
+        return (f"{t_rms:g}" if t_rms is not None else "-") + " / " + \
+            (f"{t_max:g}" if t_max is not None else "-")
+
+    table_rows = []
+    for r in rows:
+        b = r["bound"]
+        table_rows.append([r["case"], r["paper_claim"], target(r),
+                           cell(b) if b else "not computed",
+                           *(cell(r["designs"][f]) for f in sk.DESIGN_FAMILIES), r["verdict"]])
+    tab = Table(f"Station keeping: medians over seeds {seeds[0]}-{seeds[-1]} of the per-seed "
+                "RMS / max of |e| after 5 s [m]",
+                ["case", "paper's claim", "target RMS / max", "clairvoyant bound",
+                 "paper's LQR", "hose LQR", "MPC", "lqr-ff (fast)", "verdict (best design)"],
+                table_rows)
+    gap_rows = []
+    for r in rows:
+        if r.get("gap_rms_m"):
+            for f in sk.DESIGN_FAMILIES:
+                gap_rows.append([r["case"], f] + [f"{g:+.3f}" for g in r["gap_rms_m"][f]])
+    tables = [tab]
+    if gap_rows:
+        tables.append(Table("RMS after 5 s minus the bound's, per seed [m] (a negative gap "
+                            "beyond the replay tolerance would mean the bound is not "
+                            "optimal)", ["case", "design"] + [f"seed {s}" for s in seeds],
+                            gap_rows))
+    tables.append(Table("MPC with gust foresight (worst case): medians RMS / max after 5 s [m]",
+                        ["preview", "RMS / max"],
+                        [[f"{p['preview_s']:g} s", cell(p)] for p in preview]))
+    tables.append(Table(f"Plant lag x factor (design lag nominal), bandwidth-25, "
+                        f"{len(lag_seeds)} seeds: P(hold 5 cm after 5 s) [95 % Wilson] and "
+                        "median max error after 5 s [95 % bootstrap]",
+                        ["design", "lag factor", "P(hold)", "median max [m]"],
+                        [[x["design"], f"{x['lag_factor']:g}",
+                          f"{x['hold_probability']:.2f} [{x['hold_interval'][0]:.2f}, "
+                          f"{x['hold_interval'][1]:.2f}]",
+                          f"{x['median_max_error_after_5s_m']:.3f} "
+                          f"[{x['median_interval_m'][0]:.3f}, {x['median_interval_m'][1]:.3f}]"]
+                         for x in lag["rows"]]))
+    wc = next(r for r in rows if r["case"] == "worst-case")
+    na = "not a claim of the paper"
+    claims = []
+    if wc["bound"] is not None:
+        b = wc["bound"]
+        reach = b["median_max_error_after_5s_m"] <= 0.05
+        holds_b = sum(x["max"] <= 0.05 for x in b["per_seed"])
+        claims.append(Claim(
+            "beyond_worst_case_bound", "Beyond the paper: is 5 cm physically reachable in the "
+            "worst case (moderate turbulence)?", "Fig. 12 (the bound)",
+            "yardstick: <= 0.05 m after 5 s",
+            f"clairvoyant bound median RMS {b['median_rms_error_after_5s_m']:.3f} m, max "
+            f"{b['median_max_error_after_5s_m']:.3f} m; {holds_b} of {len(seeds)} seeds reach "
+            f"5 cm with foresight ({'reachable' if reach else 'not reachable'} in the median)"
+            f"; best causal design ({wc['best_design']}): "
+            f"{cell(wc['designs'][wc['best_design']])} m",
+            "open-loop commands optimised with the whole gust and forebody record known, "
+            "replayed in the nonlinear plant", None, {"bound": b}))
+    for r in rows:
+        best = r["best_design"]
+        claims.append(Claim(
+            f"beyond_station_keeping_{r['case']}", f"Beyond the paper: station keeping, "
+            f"{r['case']}", na, f"target {target(r)} m", f"{best}: {cell(r['designs'][best])} m"
+            + (f"; bound {cell(r['bound'])} m" if r["bound"] else ""),
+            r["paper_claim"] + "; RMS / max of |e| after 5 s, medians over seeds", None,
+            {"row": r}))
+    fig = station_keeping_scale(sweep)
+    text = ("Beyond the paper (docs/closed_loop.md). Every design of the project against the "
+            "clairvoyant bound: the smallest error an open-loop command sequence reaches "
+            "within the actuators' travel, lag and rate with the whole gust and forebody "
+            "record known in advance (a Gauss-Newton sequence of convex programs on the "
+            "nonlinear plant, replayed in it). No causal controller can beat it, so the gap "
+            "to it is what better control could still buy, and a target above it is "
+            "physically out of reach. MPC is the constraint-aware linear MPC (hard travel "
+            "and rate constraints), lqr-ff the compiled hose LQR with the gust feed-forward.")
+    return Section("station_keeping", "", text=text, numbers={
+        "seeds": list(seeds)}, claims=claims, tables=tables,
+        figures=[make_figure("station_keeping_scale", "Error after 5 s against the "
+                             "turbulence scale (worst case)", fig)])

@@ -68,6 +68,12 @@ def render_html(data: ReportData) -> str:
             for k, v in s.numbers.items():
                 out.append(f"<tr><th>{e(k)}</th><td><code>{e(_fmt(v))}</code></td></tr>")
             out.append("</table>")
+        for t in s.tables:
+            out.append(f"<table><caption>{e(t.caption)}</caption><tr>"
+                       + "".join(f"<th>{e(h)}</th>" for h in t.header) + "</tr>")
+            out.extend("<tr>" + "".join(f"<td>{e(c)}</td>" for c in row) + "</tr>"
+                       for row in t.rows)
+            out.append("</table>")
         for f in s.figures:
             b64 = base64.b64encode(f.png).decode("ascii")
             out.append(
@@ -114,6 +120,7 @@ def results_json(data: ReportData) -> dict[str, Any]:
         "config": data.config,
         "claims": [{**asdict(c), "beyond_paper": c.beyond_paper} for c in data.claims],
         "sections": {s.key: {"title": s.title, "numbers": s.numbers,
-                             "figures": [f.name for f in s.figures], "seconds": s.seconds}
+                             "figures": [f.name for f in s.figures], "seconds": s.seconds,
+                             "tables": [asdict(t) for t in s.tables]}
                      for s in data.sections},
     })

@@ -40,6 +40,15 @@ class Figure:
 
 
 @dataclass
+class Table:
+    """A table of a section: a caption, a header row and rows of text cells."""
+
+    caption: str
+    header: list[str]
+    rows: list[list[str]]
+
+
+@dataclass
 class Section:
     """One study of the report."""
 
@@ -50,6 +59,7 @@ class Section:
     claims: list[Claim] = field(default_factory=list)
     figures: list[Figure] = field(default_factory=list)
     seconds: float = 0.0
+    tables: list[Table] = field(default_factory=list)
 
 
 @dataclass

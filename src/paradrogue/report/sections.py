@@ -7,6 +7,7 @@ from .beyond_sections import (
     finer_hose_section,
     hose_lqr_section,
     robustness_section,
+    station_keeping_section,
 )
 from .build import SectionBuilder
 from .paper_sections import (
@@ -33,6 +34,8 @@ SECTIONS: list[tuple[str, str, SectionBuilder]] = [
     ("bandwidth", "Actuator bandwidth and the smallest sufficient rate limit",
      bandwidth_section),
     ("hose_lqr", "Beyond the paper: a hose-aware design", hose_lqr_section),
+    ("station_keeping", "Beyond the paper: station keeping against the clairvoyant bound",
+     station_keeping_section),
     ("finer_hose", "Beyond the paper: finer hoses", finer_hose_section),
     ("robustness", "Beyond the paper: robustness to plant uncertainty",
      robustness_section),
