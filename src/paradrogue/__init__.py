@@ -21,13 +21,17 @@ from .api import (  # noqa: E402
     Scenario,
     SimulationResult,
     builtin_scenarios,
+    campaign,
     controller_for,
+    envelope,
+    linearize,
     load_scenario,
     simulate,
+    trim,
     with_aero,
 )
 from .protocols import Controller, ControllerContext, Measurement  # noqa: E402
 
 __all__ = ["__version__", "load_scenario", "builtin_scenarios", "simulate", "controller_for",
-           "with_aero", "Scenario", "SimulationResult", "Controller", "ControllerContext",
-           "Measurement"]
+           "with_aero", "linearize", "trim", "envelope", "campaign", "Scenario",
+           "SimulationResult", "Controller", "ControllerContext", "Measurement"]

@@ -80,5 +80,88 @@ def controller_for(scenario: Scenario | str | Path, seed: int | None = None):
     return _controller_for(sc, seed)
 
 
+def linearize(scenario: Scenario | str | Path, model: str = "hose"):
+    """The scenario's plant linearised at its natural catenary (all struts at hole 9), as a
+    labelled python-control ``StateSpace`` (needs the ``control`` extra).
+
+    ``model = "hose"``: the stuck-joint N = 1 hose-drogue of the simulator itself
+    (``control.hose_design.linearise_hose``): states ``phi_y, phi_z [rad], w_y, w_z [rad/s]``,
+    inputs ``du1..du4 [deg]`` (strut deviation from the trim), outputs the regulator's
+    measurement ``e_E, e_D [m], v_E, v_D [m/s], dalpha, beta [rad], q, r [rad/s]``.
+    ``model = "design"``: the paper's free-drogue design model (Eqs. 26-31 structure,
+    ``control.design``), states = outputs."""
+    from .control.export import _control
+    from .control.hose_design import HOSE_STATE_NAMES, Z_NAMES
+    from .errors import InputError
+
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    if model == "hose":
+        from .scenarios.run import _hose_models
+
+        j = sc.joint
+        from .units import IN_M, LBF_N
+
+        hm, _ = _hose_models(sc.flight.airspeed_kias, sc.flight.altitude_m, sc.hose.links,
+                             sc.drogue.struts, sc.drogue.aero, sc.hose.full_of_fuel,
+                             sc.hose.cd_normal, sc.hose.cf_tangent,
+                             tuple(sc.wind.steady_ned_mps),
+                             (j.model, j.mu_static, j.mu_kinetic, j.ball_radius_in * IN_M,
+                              j.preload_lbf * LBF_N, j.b_f_Nms_rad))
+        return _control().ss(hm.A, hm.B, hm.C, hm.D, states=list(HOSE_STATE_NAMES),
+                             inputs=[f"du{k}" for k in range(1, 5)], outputs=list(Z_NAMES),
+                             name=f"{sc.name}-hose-drogue")
+    if model == "design":
+        from .control.design import design_model
+        from .control.export import to_statespace
+
+        return to_statespace(design_model(sc.flight.airspeed_kias, sc.flight.altitude_m,
+                                          sc.drogue.struts))
+    raise InputError("model", model, "must be 'hose' or 'design'")
+
+
+def trim(scenario: Scenario | str | Path, u_deg=None):
+    """The static equilibrium (``dynamics.trim.StaticState``: link and drogue attitudes,
+    ball-joint position, alpha, hose tension, ...) of the scenario at strut setting
+    ``u_deg`` (4,) [deg] (default: its ``[actuators]`` setting)."""
+    import numpy as np
+
+    from .scenarios.run import _static
+
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    u = np.asarray(sc.actuators.angles_deg() if u_deg is None else u_deg, float)
+    return _static(sc, u)
+
+
+def envelope(scenario: Scenario | str | Path, struts: int | None = None, settings=None):
+    """The reachable envelope (Figs. 8-9, ``studies.envelope``) at the scenario's flight
+    condition, hose and drogue aerodynamics; ``struts`` overrides ``[drogue] struts``."""
+    from .dynamics.hose_aero import HoseAeroCoefficients
+    from .studies.envelope import envelope as _envelope
+
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    return _envelope(settings, struts=sc.drogue.struts if struts is None else int(struts),
+                     aero=sc.drogue.aero, airspeed_kias=sc.flight.airspeed_kias,
+                     altitude_m=sc.flight.altitude_m, n_links=sc.hose.links,
+                     hose_full=sc.hose.full_of_fuel,
+                     hose_aero=HoseAeroCoefficients(sc.hose.cd_normal, sc.hose.cf_tangent))
+
+
+def campaign(spec: str | Path, runs: int, out: str | Path, workers: int | None = None,
+             resume: bool = False, seed: int | None = None):
+    """Run a Monte Carlo campaign file (docs/campaigns.md) on the local process pool into
+    ``out``; returns the campaign summary (``campaign.summary.summarize``: P(hold) with its
+    Wilson interval, metric quantiles, failures). ``out`` is an ordinary campaign directory
+    (``paradrogue campaign replay`` works on it)."""
+    from .campaign import LocalPoolExecutor, prepare_file, run_campaign, summarize
+    from .campaign.runner import stored_rows
+
+    prepared = prepare_file(spec, seed)
+    with LocalPoolExecutor(workers) as ex:
+        run_campaign(prepared, out, int(runs), ex, resume=resume, seed_given=seed is not None)
+    rows = [r for r in stored_rows(out) if r["run_id"] < int(runs)]
+    return summarize(rows, prepared.spec.summary.hold_tolerance_m)
+
+
 __all__ = ["load_scenario", "builtin_scenarios", "simulate", "controller_for", "with_aero",
+           "linearize", "trim", "envelope", "campaign",
            "SimulationResult", "Scenario"]
