@@ -21,7 +21,6 @@ from .api import (  # noqa: E402
     Scenario,
     SimulationResult,
     builtin_scenarios,
-    campaign,
     controller_for,
     envelope,
     linearize,
@@ -35,3 +34,14 @@ from .protocols import Controller, ControllerContext, Measurement  # noqa: E402
 __all__ = ["__version__", "load_scenario", "builtin_scenarios", "simulate", "controller_for",
            "with_aero", "linearize", "trim", "envelope", "campaign", "Scenario",
            "SimulationResult", "Controller", "ControllerContext", "Measurement"]
+
+
+def __getattr__(name: str):
+    # ``pd.campaign``: the campaign package, callable as pd.campaign(spec, runs=..., out=...)
+    # (imported on first use: it brings pyarrow and the process pool)
+    if name == "campaign":
+        import importlib
+
+        return importlib.import_module(".campaign", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+

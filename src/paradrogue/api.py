@@ -146,22 +146,6 @@ def envelope(scenario: Scenario | str | Path, struts: int | None = None, setting
                      hose_aero=HoseAeroCoefficients(sc.hose.cd_normal, sc.hose.cf_tangent))
 
 
-def campaign(spec: str | Path, runs: int, out: str | Path, workers: int | None = None,
-             resume: bool = False, seed: int | None = None):
-    """Run a Monte Carlo campaign file (docs/campaigns.md) on the local process pool into
-    ``out``; returns the campaign summary (``campaign.summary.summarize``: P(hold) with its
-    Wilson interval, metric quantiles, failures). ``out`` is an ordinary campaign directory
-    (``paradrogue campaign replay`` works on it)."""
-    from .campaign import LocalPoolExecutor, prepare_file, run_campaign, summarize
-    from .campaign.runner import stored_rows
-
-    prepared = prepare_file(spec, seed)
-    with LocalPoolExecutor(workers) as ex:
-        run_campaign(prepared, out, int(runs), ex, resume=resume, seed_given=seed is not None)
-    rows = [r for r in stored_rows(out) if r["run_id"] < int(runs)]
-    return summarize(rows, prepared.spec.summary.hold_tolerance_m)
-
-
 __all__ = ["load_scenario", "builtin_scenarios", "simulate", "controller_for", "with_aero",
-           "linearize", "trim", "envelope", "campaign",
+           "linearize", "trim", "envelope",
            "SimulationResult", "Scenario"]

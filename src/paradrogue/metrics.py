@@ -28,12 +28,14 @@ Metrics of one run (all from the recorded samples, every 0.025 s by default):
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .aero.struts import U_MAX_DEG, U_MIN_DEG
-from .results import SimulationResult
+
+if TYPE_CHECKING:  # annotations only: results imports this module for its .metrics
+    from .results import SimulationResult
 
 HOLD_TOLERANCE_M = 0.05  # the paper's +/- 5 cm
 SETTLE_WINDOW_S = 5.0  # "within 5 s"

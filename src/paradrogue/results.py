@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .cli.common import atomic_path
+from .io import atomic_path
 
 
 @dataclass(frozen=True)

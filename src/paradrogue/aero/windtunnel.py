@@ -142,7 +142,7 @@ class TruthModel:
                self.K_pm_u2a, self.K_pm_aa, lin.u0_deg, lin.alpha0_deg,
                float(lin.cbeta[1]), float(lin.cbeta[5]))
         if key not in _PROJECTIONS:
-            from .fit import design_matrix  # local: fit imports this module
+            from .regressors import design_matrix
 
             m = run_matrix(lin.u0_deg)
             u, a, b = m[:, :4], m[:, 4], m[:, 5]

@@ -6,14 +6,46 @@ execute), :mod:`.store` (the campaign directory), :mod:`.runner` (plan, run, res
 :mod:`.summary` (statistics). The run-function protocol is in ``docs/campaigns.md``.
 """
 
+import sys
+import types
+from pathlib import Path
+from typing import Any
+
 from .executors import DaskExecutor, LocalPoolExecutor, RunTask
 from .runner import prepare, prepare_file, replay_run, run_campaign
 from .spec import PARAMETERS, CampaignSpec, load_campaign, parse_campaign
 from .store import RunStore
 from .summary import summarize
 
+
+def run_file(spec: str | Path, runs: int, out: str | Path, workers: int | None = None,
+             resume: bool = False, seed: int | None = None) -> dict[str, Any]:
+    """Run a campaign file (docs/campaigns.md) on the local process pool into ``out`` and
+    return its summary (:func:`summarize`: P(hold) with the Wilson interval, metric
+    quantiles, failures); ``out`` is an ordinary campaign directory (``paradrogue campaign
+    replay`` works on it). Also callable as ``paradrogue.campaign(spec, runs=..., out=...)``."""
+    from .runner import stored_rows
+
+    prepared = prepare_file(spec, seed)
+    with LocalPoolExecutor(workers) as ex:
+        run_campaign(prepared, out, int(runs), ex, resume=resume, seed_given=seed is not None)
+    rows = [r for r in stored_rows(out) if r["run_id"] < int(runs)]
+    return summarize(rows, prepared.spec.summary.hold_tolerance_m)
+
+
+class _CallableCampaignModule(types.ModuleType):
+    """``paradrogue.campaign`` is both this package and the API's verb:
+    ``pd.campaign(spec, runs=100, out="dir")`` calls :func:`run_file`."""
+
+    def __call__(self, spec: str | Path, runs: int, out: str | Path, **kwargs: Any
+                 ) -> dict[str, Any]:
+        return run_file(spec, runs, out, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableCampaignModule
+
 __all__ = [
     "PARAMETERS", "CampaignSpec", "DaskExecutor", "LocalPoolExecutor", "RunStore", "RunTask",
     "load_campaign", "parse_campaign", "prepare", "prepare_file", "replay_run",
-    "run_campaign", "summarize",
+    "run_campaign", "summarize", "run_file",
 ]

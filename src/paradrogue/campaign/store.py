@@ -29,8 +29,8 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from ..cli.common import atomic_path
 from ..errors import InputError
+from ..io import atomic_path
 
 MANIFEST = "campaign.json"
 RUNS_DIR = "runs"

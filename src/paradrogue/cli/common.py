@@ -1,32 +1,15 @@
-"""Helpers shared by CLI commands: JSON output and atomic file writes."""
+"""Helpers shared by CLI commands: JSON output, comma lists and shared options (atomic writes
+and JSON conversion live in :mod:`paradrogue.io`, re-exported here)."""
 
 from __future__ import annotations
 
 import json
-import os
-import tempfile
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
-from pathlib import Path
+from collections.abc import Callable
 from typing import Any
 
 import click
-import numpy as np
 
-
-def to_jsonable(obj: Any) -> Any:
-    """Numpy arrays and scalars to plain Python for ``json.dumps``; NaN -> None."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return to_jsonable(obj.item())
-    if isinstance(obj, float) and obj != obj:
-        return None
-    return obj
+from ..io import atomic_path, to_jsonable  # noqa: F401  (re-exported for the commands)
 
 
 def comma_list(field: str, text: str, cast: Callable[[str], Any] = float,
@@ -44,27 +27,6 @@ def comma_list(field: str, text: str, cast: Callable[[str], Any] = float,
 def echo_json(payload: dict[str, Any]) -> None:
     """Print ``payload`` as indented JSON on stdout."""
     click.echo(json.dumps(to_jsonable(payload), indent=2))
-
-
-@contextmanager
-def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
-    """Yield a temporary path beside ``path``; rename it over ``path`` only on success, so a
-    failure never leaves a half-written file."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix,
-                               dir=target.parent)
-    os.close(fd)
-    tmp_path = Path(tmp)
-    umask = os.umask(0)
-    os.umask(umask)
-    tmp_path.chmod(0o666 & ~umask)  # mkstemp makes 0600; give the file normal permissions
-    try:
-        yield tmp_path
-        os.replace(tmp_path, target)
-    finally:
-        if tmp_path.exists():
-            tmp_path.unlink()
 
 
 # Options shared by several commands (one definition, one help text).

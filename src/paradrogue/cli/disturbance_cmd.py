@@ -18,8 +18,9 @@ from ..disturbances.dryden import (
     dryden_parameters,
     generate_gusts,
 )
-from ..disturbances.forebody import SHAPES, forebody_for_drogue, nominal_drogue_position_ned_m
+from ..disturbances.forebody import SHAPES, forebody_for_drogue
 from ..disturbances.receiver import DEFAULT_CLOSURE_SPEED_MPS, ReceiverApproach
+from ..dynamics.trim import natural_joint_position_ned_m
 from ..errors import InputError, check_positive, check_range
 from ..units import FT_M
 from .common import atomic_path, echo_json
@@ -124,7 +125,8 @@ def bow_wave(airspeed_kias: float, altitude_ft: float, shape: str, nose_radius_m
         raise InputError("shape", shape, f"must be one of {', '.join(SHAPES)}")
     fc = flight_condition(check_range("airspeed_kias", airspeed_kias, *AIRSPEED_RANGE_KIAS, "kt"),
                           altitude_ft_to_m(altitude_ft))
-    target, source = nominal_drogue_position_ned_m(airspeed_kias, fc.altitude_m)
+    target = natural_joint_position_ned_m(airspeed_kias, fc.altitude_m)
+    source = "dynamics.trim.natural_catenary (ball joint)"
     kw = {"shape": shape}
     if nose_radius_m is not None:
         kw["max_radius_m"] = check_positive("nose_radius_m", nose_radius_m, "m")

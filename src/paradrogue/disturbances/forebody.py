@@ -47,9 +47,6 @@ DEFAULT_NOSE_LENGTH_M = 4.0
 DEFAULT_NOSE_EXPONENT = 0.6
 DEFAULT_N_SEGMENTS = 40
 DEFAULT_PROBE_TIP_OFFSET_M = (0.0, 0.9, 0.6)  # forward, starboard, up of the nose apex [m]
-# Fallback nominal drogue position (coupling) in tanker NED: about 29 m aft and 8 m below the
-# refueling point for the 100 ft hose at 125 KIAS (used when dynamics.trim is not available).
-FALLBACK_DROGUE_NED_M = (-29.0, 0.0, 8.0)
 
 # packed layout
 I_ENABLED = 0
@@ -243,25 +240,6 @@ class ForebodyModel:
             forebody_wind_ned(p, t[i], np.ascontiguousarray(r[i]), tmp)
             out[i] = tmp
         return out
-
-
-def nominal_drogue_position_ned_m(airspeed_kias: float = 125.0, altitude_m: float = 0.0,
-                                  fallback: tuple[float, float, float] = FALLBACK_DROGUE_NED_M
-                                  ) -> tuple[np.ndarray, str]:
-    """The drogue coupling's (ball joint's) natural-catenary position [m] in tanker NED, and
-    where it came from: ``paradrogue.dynamics.trim.natural_catenary().node_ned_m[-1]`` when that
-    solver is available and converges, otherwise ``fallback`` (nominal: 29 m aft, 8 m below).
-    """
-    try:
-        from ..dynamics import trim  # lazy: optional dependency on the statics solver
-
-        res = trim.natural_catenary(airspeed_kias=airspeed_kias, altitude_m=altitude_m)
-        arr = np.asarray(res.node_ned_m, dtype=float)[-1].reshape(3)
-        if np.all(np.isfinite(arr)):
-            return arr, "dynamics.trim.natural_catenary (ball joint)"
-    except Exception:  # noqa: BLE001 - any failure of the optional path falls back
-        pass
-    return np.asarray(fallback, dtype=float), "fallback (29 m aft, 8 m below)"
 
 
 def forebody_for_drogue(target_ned_m: np.ndarray, airspeed_tas_mps: float,

@@ -31,29 +31,18 @@ import numba as nb
 import numpy as np
 
 from ..aero.linear import aero_loads, alpha_beta_from_air_velocity
-from ..control.actuators import actuator_rate_deg_s
+from ..aero.table import table_loads as _table_loads
 from ..frames import quat_derivative
 from ..frames import quat_to_dcm_into as dcm_into
 from . import jitcache  # noqa: F401
+from .actuators import actuator_rate_deg_s
 from .hose_aero import segment_aero_force
 from .wind import wind_at, wind_at_hose
 
-try:  # helper A's table model; optional until it lands
-    from ..aero.table import table_loads as _table_loads
-
-    _TABLE = True
-except ImportError:  # pragma: no cover - depends on the tree state
-    _TABLE = False
-
-    @nb.njit(cache=True)
-    def _table_loads(u_grid_deg, alpha_grid_deg, beta_grid_deg, base, delta, u_deg, alpha_rad,
-                     beta_rad, qbar_pa, to_si, out):
-        raise ValueError("table aerodynamics (paradrogue.aero.table) is not available")
-
 
 def table_available() -> bool:
-    """True if ``paradrogue.aero.table.table_loads`` exists."""
-    return _TABLE
+    """The table-lookup kernel is always compiled in (kept for callers that ask)."""
+    return True
 
 
 # ---- layout of the plant parameter vector ``pp`` -------------------------------------------

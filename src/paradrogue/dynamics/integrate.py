@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numba as nb
 import numpy as np
@@ -374,8 +373,8 @@ class ControllerSpec:
     """Sampled state feedback ``u_cmd = u_trim - K z`` (docs/interfaces.md).
 
     ``alpha_ref_rad`` is the controller's trim angle of attack, subtracted from alpha in
-    z[4]; None takes the free-drogue design's trim (``FreeDrogue.alpha_trim_rad``, about
-    3.59 deg at 125 KIAS) at the plant's flight condition."""
+    z[4] (e.g. the free-drogue design's ``alpha_trim_rad``, about 3.59 deg at 125 KIAS); it
+    must be given."""
 
     K: np.ndarray  # (4, 8) or (4, 12); (4, 10) / (4, 14): + integrals of e_E, e_D [m s]
     u_trim_deg: np.ndarray  # (4,)
@@ -394,12 +393,12 @@ class ControllerSpec:
     travel_deg: tuple[float, float] | None = None
 
 
-@lru_cache(maxsize=64)
-def design_alpha_trim_rad(airspeed_kias: float, altitude_m: float, struts: int) -> float:
-    """The free-drogue design's trim angle of attack [rad] (control.design.FreeDrogue)."""
-    from ..control.design import FreeDrogue
-
-    return float(FreeDrogue.at(airspeed_kias, altitude_m, struts).alpha_trim_rad)
+def sensors_off_arrays() -> dict:
+    """Kernel arrays of the perfect-measurement loop (sensors off; the sensors' own arrays
+    come from ``estimation.sensors.LoopSensors.kernel_arrays``)."""
+    return {"ints": np.zeros(4, dtype=np.int64), "gain": np.zeros((2, 2, 2)),
+            "position_m": np.zeros((1, 2)), "velocity_mps": np.zeros((1, 2)),
+            "control": np.zeros((1, 4))}
 
 
 @dataclass
@@ -500,17 +499,14 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
                                  "must be a finite lead > 0 deg (None for no lead clip)")
             c_lim[0] = lead_lim
         if controller.alpha_ref_rad is None:
-            c = plant.config
-            alpha_ref = design_alpha_trim_rad(float(c.airspeed_kias), float(c.altitude_m),
-                                              int(c.struts))
-        else:
-            alpha_ref = float(controller.alpha_ref_rad)
-            if not math.isfinite(alpha_ref) or abs(alpha_ref) > 0.5:
-                raise InputError("controller.alpha_ref_rad", controller.alpha_ref_rad,
-                                 "must be a finite angle within +/-0.5 rad")
-    from ..estimation.sensors import off_arrays
-
-    sens = off_arrays()
+            raise InputError("controller.alpha_ref_rad", None, "the controller's trim angle "
+                             "of attack [rad] must be given (e.g. the design model's "
+                             "alpha_trim_rad; scenarios.run.prepare sets it)")
+        alpha_ref = float(controller.alpha_ref_rad)
+        if not math.isfinite(alpha_ref) or abs(alpha_ref) > 0.5:
+            raise InputError("controller.alpha_ref_rad", controller.alpha_ref_rad,
+                             "must be a finite angle within +/-0.5 rad")
+    sens = sensors_off_arrays()
     if controller is not None and controller.sensors is not None:
         sens = controller.sensors.kernel_arrays(n_steps, dt, float(controller.period_s))
     y_hist = np.zeros((sens["position_m"].shape[0], 4))

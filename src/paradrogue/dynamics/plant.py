@@ -15,10 +15,10 @@ from .. import paper
 from ..aero.linear import COEFF_TO_SI, LinearAero
 from ..aero.models import check_reference, kernel_aero, resolve_aero
 from ..atmosphere import flight_condition
-from ..control.actuators import ActuatorModel
 from ..errors import InputError, check_range
 from ..mass import drogue_mass_properties, hose_properties, paper_g, rod_link_inertia_about_end
 from . import chain
+from .actuators import ActuatorModel
 from .friction import JointFriction
 from .hose_aero import HoseAeroCoefficients
 from .state import StateLayout
@@ -148,7 +148,7 @@ def build_plant(cfg: PlantConfig) -> PackedPlant:
     ap = np.zeros(chain.A_SIZE)
     if not isinstance(cfg.actuators, ActuatorModel):
         raise InputError("actuators", type(cfg.actuators).__name__,
-                         "must be a paradrogue.control.actuators.ActuatorModel")
+                         "must be a paradrogue.dynamics.actuators.ActuatorModel")
     (ap[chain.A_TAU], ap[chain.A_RATE], ap[chain.A_UMIN], ap[chain.A_UMAX],
      ap[chain.A_STUCK_IDX], ap[chain.A_STUCK_VAL], ap[chain.A_STUCK_T]) = \
         cfg.actuators.kernel_params()

@@ -458,5 +458,13 @@ def natural_catenary(**kwargs: Any) -> StaticState:
     return static_equilibrium(np.full(4, paper.U0_DEG), **kwargs)
 
 
+def natural_joint_position_ned_m(airspeed_kias: float = 125.0, altitude_m: float = 0.0
+                                 ) -> np.ndarray:
+    """The ball joint's (coupling's) natural-catenary position [m] in tanker NED (all struts
+    at hole 9, N = 1): where the receiver aims (disturbances.forebody)."""
+    res = natural_catenary(airspeed_kias=airspeed_kias, altitude_m=altitude_m)
+    return np.asarray(res.node_ned_m, dtype=float)[-1].reshape(3).copy()
+
+
 __all__ = ["StaticState", "StaticsError", "static_equilibrium", "natural_catenary",
-           "make_aero", "check_airspeed_kias"]
+           "make_aero", "check_airspeed_kias", "natural_joint_position_ned_m"]

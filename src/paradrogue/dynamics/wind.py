@@ -18,25 +18,13 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from ..disturbances.forebody import forebody_wind_ned as _forebody_kernel
 from . import jitcache  # noqa: F401  (stale-cache guard, must run before the kernels load)
-
-try:  # helper C's module; optional until it lands
-    from ..disturbances.forebody import forebody_wind_ned as _forebody_kernel
-
-    _FOREBODY = True
-except ImportError:  # pragma: no cover - depends on the tree state
-    _FOREBODY = False
-
-    @nb.njit(cache=True)
-    def _forebody_kernel(params, t_s, r_ned_m, out):
-        out[0] = 0.0
-        out[1] = 0.0
-        out[2] = 0.0
 
 
 def forebody_available() -> bool:
-    """True if ``paradrogue.disturbances.forebody`` provides the forebody flow kernel."""
-    return _FOREBODY
+    """The forebody flow kernel is always compiled in (kept for callers that ask)."""
+    return True
 
 
 # layout of the float parameter vector ``wp`` of :func:`wind_at`

@@ -151,9 +151,9 @@ class LoopSensors:
 
 def off_arrays() -> dict:
     """Kernel arrays of the perfect-measurement loop (sensors off)."""
-    return {"ints": np.zeros(4, dtype=np.int64), "gain": np.zeros((2, 2, 2)),
-            "position_m": np.zeros((1, 2)), "velocity_mps": np.zeros((1, 2)),
-            "control": np.zeros((1, 4))}
+    from ..dynamics.integrate import sensors_off_arrays
+
+    return sensors_off_arrays()
 
 
 __all__ = ["SensorModel", "LoopSensors", "gauss_markov", "off_arrays", "SENSOR_STREAM"]

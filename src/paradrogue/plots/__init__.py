@@ -23,7 +23,7 @@ def save_figure(fig: Any, path: str | Path, dpi: int = 120) -> Path:
     """Save ``fig`` atomically (no half-written file) in the format of the suffix; close it."""
     import matplotlib.pyplot as plt
 
-    from ..cli.common import atomic_path
+    from ..io import atomic_path
 
     path = Path(path)
     with atomic_path(path) as tmp:

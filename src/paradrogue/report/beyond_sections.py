@@ -3,7 +3,7 @@ no verdict)."""
 
 from __future__ import annotations
 
-from .build import Context, make_figure
+from .context import Context, make_figure
 from .model import Claim, Section
 
 

@@ -7,45 +7,12 @@ the order the page shows them. ``ctx.quick`` asks for a reduced run (for the tes
 from __future__ import annotations
 
 import datetime as _dt
-import io
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Any
 
 from .. import __version__
-from .model import Figure, ReportData, Section
-
-
-@dataclass
-class Context:
-    """What every section builder may use."""
-
-    quick: bool
-    seeds: dict[str, int] = field(default_factory=dict)
-    config: dict[str, Any] = field(default_factory=dict)
-
-    def seed(self, name: str, default: int) -> int:
-        """Seed for a named stochastic study, recorded for the page."""
-        return self.seeds.setdefault(name, default)
-
-
-def figure_png(fig: Any, dpi: int = 110) -> bytes:
-    """Render a matplotlib figure to PNG bytes and close it."""
-    import matplotlib.pyplot as plt
-
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
-    return buf.getvalue()
-
-
-def make_figure(name: str, caption: str, fig: Any) -> Figure:
-    """A report figure from a matplotlib figure."""
-    return Figure(name, caption, figure_png(fig))
-
-
-SectionBuilder = Callable[[Context], Section]
+from .context import Context, SectionBuilder, figure_png, make_figure  # noqa: F401
+from .model import ReportData, Section
 
 
 def section_builders() -> list[tuple[str, str, SectionBuilder]]:

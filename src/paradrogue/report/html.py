@@ -8,7 +8,7 @@ import json
 from dataclasses import asdict
 from typing import Any
 
-from ..cli.common import to_jsonable
+from ..io import to_jsonable
 from .model import ReportData
 
 _CSS = """

@@ -7,7 +7,7 @@ import numpy as np
 from .. import paper
 from ..plots import new_figure
 from ..units import FT_M
-from .build import Context, make_figure
+from .context import Context, make_figure
 from .model import Claim, Section
 
 
@@ -267,13 +267,14 @@ def turbulence_section(ctx: Context) -> Section:
 def forebody_section(ctx: Context) -> Section:
     """The receiver approach and the induced wind at the drogue (Fig. 11)."""
     from ..atmosphere import flight_condition
-    from ..disturbances.forebody import forebody_for_drogue, nominal_drogue_position_ned_m
+    from ..disturbances.forebody import forebody_for_drogue
+    from ..dynamics.trim import natural_joint_position_ned_m
     from ..plots.disturbances import bow_wave_figure
 
     # the altitude of the closed-loop scenarios and of `paradrogue bow-wave` (66.87 m/s TAS)
     alt_m = 2600.0 * FT_M
     fc = flight_condition(125.0, alt_m)
-    target, _ = nominal_drogue_position_ned_m(125.0, alt_m)
+    target = natural_joint_position_ned_m(125.0, alt_m)
     model = forebody_for_drogue(target, fc.true_airspeed_mps)
     ctx.config["forebody"] = {"airspeed_kias": 125.0, "altitude_m": alt_m, "shape": "line",
                               "closure_ft_s": 3.0}

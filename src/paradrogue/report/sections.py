@@ -9,7 +9,7 @@ from .beyond_sections import (
     robustness_section,
     station_keeping_section,
 )
-from .build import SectionBuilder
+from .context import SectionBuilder
 from .paper_sections import (
     aero_section,
     bandwidth_section,

@@ -39,9 +39,7 @@ def context_for(prep, design_model: Any = None) -> ControllerContext:
     """The :class:`ControllerContext` of a prepared scenario (``scenarios.run.Prepared``):
     the nominal actuators of the scenario, not a campaign's mismatch."""
     sc = prep.scenario
-    from .run import actuator_model
-
-    act = actuator_model(sc)
+    act = prep.design_actuator
     alpha_ref = prep.alpha_ref_rad if prep.alpha_ref_rad is not None else 0.0
     model = design_model
     if model is None and prep.regulator is not None:

@@ -436,6 +436,7 @@ class Prepared:
     forebody: Any = None
     py_controller: Any = None  # a protocols.Controller run between compiled segments
     alpha_ref_rad: float | None = None  # the controller's trim alpha (None: no controller)
+    design_actuator: ActuatorModel | None = None  # the nominal actuators the designs know
 
 
 CAMPAIGN_PARAMETERS = (
@@ -567,7 +568,7 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
                                       sensors_for(sc, seed), lead, travel)
     return Prepared(sc, plant, x0, np.asarray(u_trim, float), cat, "trim.static_equilibrium",
                     ref, spec, reg, np.asarray(u_trim, float), plant_act, seed, gusts, fb,
-                    py, alpha_ref)
+                    py, alpha_ref, design_act)
 
 
 def simulate_prepared(prep: Prepared) -> tuple[SimulationResult, float]:
