@@ -36,7 +36,7 @@ def builtin_scenarios() -> list[str]:
 
 def simulate(scenario: Scenario | str | Path, seed: int | None = None,
              control: bool | None = None, controller: Any = None,
-             aero: Any = None) -> SimulationResult:
+             aero: Any = None, gusts: Any = None) -> SimulationResult:
     """Run a scenario; returns the :class:`~paradrogue.results.SimulationResult` (channels
     with units, ``.metrics``, ``.meta``; the integration's wall time in
     ``meta["wall_time_s"]``).
@@ -52,13 +52,16 @@ def simulate(scenario: Scenario | str | Path, seed: int | None = None,
     aero : a drogue aero model object (:mod:`paradrogue.aero.models`: anything with
         ``coefficients(u_deg, alpha_deg, beta_deg)``) used for the plant, statics and design,
         in place of ``[drogue] aero``.
+    gusts : a wind source (anything with ``at(t_s) -> (n, 3)``: the air-mass velocity
+        perturbation [m/s] in tanker NED at the drogue; a closed form, an interpolated
+        measurement) in place of ``[turbulence]``'s record; sampled at the step.
     """
     from .scenarios.run import run_scenario
 
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     if aero is not None:
         sc = with_aero(sc, aero)
-    res, wall = run_scenario(sc, seed, control, controller=controller)
+    res, wall = run_scenario(sc, seed, control, controller=controller, gusts=gusts)
     res.meta["wall_time_s"] = wall
     return res
 

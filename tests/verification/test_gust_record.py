@@ -65,3 +65,39 @@ def test_bad_records(tmp_path, body, why):
     assert why in str(e.value)
     with pytest.raises(InputError, match="cannot read"):
         pd.simulate(sc.with_changes({"turbulence": {"record": str(tmp_path / "nope.csv")}}))
+
+
+class SineGust:
+    """A closed-form wind source: a 1 m/s, 0.2 Hz vertical gust (the wind-source protocol)."""
+
+    def at(self, t_s):
+        t = np.asarray(t_s, float)
+        return np.column_stack([np.zeros_like(t), np.zeros_like(t),
+                                np.sin(2 * np.pi * 0.2 * t)])
+
+
+def test_wind_source_object_equals_the_same_record(tmp_path):
+    sc = pd.load_scenario("worst-case").with_changes({"run": {"duration_s": 5.0}})
+    t = np.arange(0.0, 5.0 + 1e-9, 0.025)
+    f = tmp_path / "sine.csv"
+    _write(f, t, SineGust().at(t))
+    a = pd.simulate(sc, seed=1, gusts=SineGust())
+    b = pd.simulate(sc.with_changes({"turbulence": {"record": str(f)}}), seed=1)
+    d = max(float(np.abs(a[f"joint_{x}_m"] - b[f"joint_{x}_m"]).max()) for x in "ned")
+    assert d < 1e-9
+    # and the gust moves the drogue: against the same run without any gust
+    c = pd.simulate(sc.with_changes({"turbulence": {"intensity": "none"}}), seed=1)
+    assert float(np.abs(a["joint_d_m"] - c["joint_d_m"]).max()) > 0.01
+
+
+def test_bad_wind_sources():
+    sc = pd.load_scenario("worst-case").with_changes({"run": {"duration_s": 1.0}})
+
+    class Short:
+        def at(self, t_s):
+            return np.zeros((3, 3))
+
+    with pytest.raises(InputError, match="gusts"):
+        pd.simulate(sc, gusts=object())
+    with pytest.raises(InputError, match="must return"):
+        pd.simulate(sc, gusts=Short())

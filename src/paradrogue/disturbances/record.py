@@ -118,4 +118,36 @@ def read_gust_record(path: str | Path, *, duration_s: float, dt_s: float,
                                                          "samples_in_file": int(t.size)})
 
 
-__all__ = ["RecordedGusts", "read_gust_record", "MAX_SAMPLES"]
+def sample_source(source, *, duration_s: float, dt_s: float, airspeed_tas_mps: float,
+                  cover_aft_m: float = 0.0, field_name: str = "gusts") -> RecordedGusts:
+    """Pre-sample a wind source (the protocol: an object with ``at(t_s) -> (n, 3)``, the
+    air-mass velocity perturbation [m/s] in tanker NED at the drogue at times ``t_s`` [s],
+    e.g. a closed form or an interpolated measurement) on the simulation step, so that the
+    compiled loop interpolates it as it does a Dryden record."""
+    at = getattr(source, "at", None)
+    if not callable(at):
+        raise InputError(field_name, type(source).__name__,
+                         "a wind source needs at(t_s) -> (n, 3) [m/s, tanker NED]")
+    dur = check_positive("run.duration_s", duration_s, "s")
+    dt = check_positive("run.dt_s", dt_s, "s")
+    vtas = check_positive("true airspeed", airspeed_tas_mps, "m/s")
+    t_begin = -float(cover_aft_m) / vtas if cover_aft_m > 0.0 else 0.0
+    n = int(np.floor((dur - t_begin) / dt + 1e-9)) + 1
+    if n > MAX_SAMPLES:
+        raise InputError("run.dt_s", dt_s, f"the source would be sampled at {n} points "
+                         f"(limit {MAX_SAMPLES})")
+    t = t_begin + dt * np.arange(n)
+    try:
+        g = np.asarray(at(t), dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InputError(field_name, type(source).__name__, f"at(t_s) failed: {exc}") from exc
+    if g.shape != (n, 3):
+        raise InputError(field_name, g.shape, f"at(t_s) must return ({n}, 3) [m/s]")
+    if not np.all(np.isfinite(g)):
+        k = int(np.argwhere(~np.isfinite(g))[0, 0])
+        raise InputError(field_name, type(source).__name__, f"at(t_s) is not finite at "
+                         f"t = {t[k]:.3f} s")
+    return RecordedGusts(t, g, vtas, type(source).__name__, dt)
+
+
+__all__ = ["RecordedGusts", "read_gust_record", "sample_source", "MAX_SAMPLES"]

@@ -484,13 +484,16 @@ def _dump(sc: Scenario) -> dict:
 
 
 def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
-            overrides: dict | None = None, controller: Any = None) -> Prepared:
+            overrides: dict | None = None, controller: Any = None,
+            gusts: Any = None) -> Prepared:
     """Plant, disturbances, controller and initial state of ``sc``.
 
     ``seed`` overrides ``turbulence.seed``; ``control`` False runs the controller-off case
     (actuators fixed at u_trim, the same reference); ``overrides`` are campaign parameters
     (docs/campaigns.md); ``controller`` a Python controller object (:mod:`paradrogue.protocols`)
-    that replaces the scenario's design (its trim, reference and timing are kept)."""
+    that replaces the scenario's design (its trim, reference and timing are kept); ``gusts``
+    a wind source (``at(t_s) -> (n, 3)`` [m/s, NED], disturbances.record.sample_source) in
+    place of ``[turbulence]``'s record, applied as ``mode`` and ``apply_to`` say."""
     from .controllers import check_controller, make_controller
 
     if controller is not None:
@@ -515,7 +518,19 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
         plant_act = replace(design_act, tau_s=design_act.tau_s * ov.get(
             "actuator_tau_mismatch", 1.0), rate_max_deg_s=design_act.rate_max_deg_s * ov.get(
             "actuator_rate_mismatch", 1.0))
-    gusts = gust_series_for(sc, seed, float(ov.get("turbulence_scale", 1.0)))
+    if gusts is None:
+        gusts = gust_series_for(sc, seed, float(ov.get("turbulence_scale", 1.0)))
+    else:
+        from ..atmosphere import flight_condition
+        from ..disturbances.record import sample_source
+        from ..mass import hose_properties
+
+        cover = hose_properties(sc.hose.full_of_fuel).length_m * 1.2 \
+            if sc.turbulence.mode == "frozen" else 0.0
+        gusts = sample_source(gusts, duration_s=sc.run.duration_s, dt_s=sc.run.dt_s,
+                              airspeed_tas_mps=flight_condition(
+                                  sc.flight.airspeed_kias, sc.flight.altitude_m
+                              ).true_airspeed_mps, cover_aft_m=cover)
     if sc.turbulence.intensity == "none" and "turbulence_scale" in ov:
         pass  # no record to scale: "none" times any factor is none
     start = None
@@ -643,11 +658,12 @@ def simulate_prepared(prep: Prepared) -> tuple[SimulationResult, float]:
 
 
 def run_scenario(sc: Scenario, seed: int | None = None, control: bool | None = None,
-                 controller: Any = None) -> tuple[SimulationResult, float]:
+                 controller: Any = None, gusts: Any = None
+                 ) -> tuple[SimulationResult, float]:
     """Run ``sc`` (closed loop if its controller is enabled and ``control`` is not False;
     ``controller`` a Python controller object replacing the scenario's design):
     (result, wall time of the integration [s])."""
-    return simulate_prepared(prepare(sc, seed, control, controller=controller))
+    return simulate_prepared(prepare(sc, seed, control, controller=controller, gusts=gusts))
 
 
 def controller_for(sc: Scenario, seed: int | None = None):
