@@ -146,6 +146,30 @@ def main(argv: list[str] | None = None) -> int:
     t1b, _ = best_of(lambda: run_one(spec, {}, next(seeds)), a.repeats)
     res["run_one_s"] = t1b
 
+    # ---- (1b) the same law as a Python-side controller (between compiled segments) ----
+    from paradrogue.control.feedback import LinearFeedback
+    from paradrogue.dynamics.loop import run_with_controller
+    from paradrogue.scenarios.controllers import context_for
+    from paradrogue.scenarios.run import prepare as prepare_scenario
+
+    prep_py = prepare_scenario(case1.scenario, 1)
+    spec_c = prep_py.controller
+    ctx_py = context_for(prep_py)
+
+    def _python_loop():
+        ctl = LinearFeedback(spec_c.K, spec_c.u_trim_deg, spec_c.alpha_ref_rad, spec_c.period_s)
+        return run_with_controller(prep_py.plant, prep_py.x0, case1.duration_s, ctl, ctx_py,
+                                   case1.dt_s, u_init_deg=prep_py.u_deg)
+
+    raw_py = _python_loop()
+    py_diff = float(np.abs(raw_py.diag[:, chain.D_RJ:chain.D_RJ + 3]
+                           - raw1.diag[:, chain.D_RJ:chain.D_RJ + 3]).max())
+    tpy, _ = best_of(_python_loop, a.repeats)
+    res["python_controller_s"] = {"best": tpy, "max_joint_diff_m": py_diff}
+    rows.append((f"(1b) same law as a Python controller at 10 Hz, best of {a.repeats}",
+                 f"{1e3 * tpy:.2f} ms", "<= 3x compiled", f"{tpy / t1:.2f}x",
+                 tpy <= 3.0 * t1 and py_diff <= 1e-6))
+
     # ---- (2) the NumPy / solve_ivp baseline on the same case ----
     holder = {}
 
