@@ -125,9 +125,32 @@ def metrics(res: SimulationResult, tol_m: float = HOLD_TOLERANCE_M,
         "final_error_m": float(err[-1]),
         "mean_error_after_5s_m": float(np.mean(err[after])) if after.any() else None,
         "joint_slip_fraction": float(np.mean(res["friction_mode"])),
+        "joint_mode_switches": int(np.count_nonzero(np.diff(res["friction_mode"]))),
     }
+
+
+def run_summary(res: SimulationResult) -> dict[str, Any]:
+    """What ``paradrogue simulate --json`` prints: the metrics plus the run's reference,
+    natural catenary, trim setting, final joint position and largest offsets from the
+    catenary (all from the result's channels and metadata)."""
+    m = metrics(res)
+    meta = res.meta
+    cat = [float(meta[f"catenary_joint_{a}_m"]) for a in "ned"]
+    out = dict(m)
+    out.update({
+        "scenario": meta.get("scenario"), "seed": meta.get("seed"),
+        "control": bool(meta.get("control")), "controller": meta.get("controller"),
+        "duration_s": float(res.t_s[-1]),
+        "reference_joint_ned_m": [float(meta[f"reference_joint_{a}_m"]) for a in "ned"],
+        "catenary_joint_ned_m": cat,
+        "u_trim_deg": [float(meta[f"u_trim{k}_deg"]) for k in range(1, 5)],
+        "final_joint_ned_m": [float(res[f"joint_{a}_m"][-1]) for a in "ned"],
+        "max_abs_offset_east_m": float(np.max(np.abs(res["joint_e_m"] - cat[1]))),
+        "max_abs_offset_down_m": float(np.max(np.abs(res["joint_d_m"] - cat[2]))),
+    })
+    return out
 
 
 __all__ = ["metrics", "add_error_channels", "error_components", "time_within",
            "max_actuator_rate_deg_s", "saturated_fraction", "authority_exhausted_fraction",
-           "HOLD_TOLERANCE_M", "SETTLE_WINDOW_S"]
+           "HOLD_TOLERANCE_M", "SETTLE_WINDOW_S", "run_summary"]

@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import click
-import numpy as np
 
 from .common import echo_json
 
@@ -71,28 +70,19 @@ def simulate(scenario: str, no_control: bool, seed: int | None, out_dir: Path | 
         sc = with_design(sc, design)
     prep = prepare(sc, seed, control=not no_control)
     res, wall = simulate_prepared(prep)
+    from ..metrics import run_summary
+
     m = metrics(res)
-    summary = {k: m[k] for k in METRIC_KEYS if k != "seed"}
-    summary["seed"] = prep.seed
-    summary.update({
-        "scenario": sc.name,
-        "control": prep.controller is not None or prep.py_controller is not None,
-        "controller": res.meta.get("controller"),
-        "duration_s": float(res.t_s[-1]),
-        "wall_time_s": wall,
-        "reference_joint_ned_m": [float(x) for x in prep.reference_ned_m],
-        "catenary_joint_ned_m": [float(x) for x in prep.catenary_joint_ned_m],
-        "u_trim_deg": [float(x) for x in prep.u_trim_deg],
-        "final_joint_ned_m": [float(res[f"joint_{a}_m"][-1]) for a in "ned"],
-        "max_abs_error_east_m": m["max_abs_error_east_m"],
-        "max_abs_error_down_m": m["max_abs_error_down_m"],
-        "max_abs_offset_east_m": float(np.max(np.abs(res["joint_e_m"]
-                                                      - prep.catenary_joint_ned_m[1]))),
-        "max_abs_offset_down_m": float(np.max(np.abs(res["joint_d_m"]
-                                                      - prep.catenary_joint_ned_m[2]))),
-        "joint_mode_switches": int(np.count_nonzero(np.diff(res["friction_mode"]))),
-        "joint_slip_fraction": m["joint_slip_fraction"],
-    })
+    full = run_summary(res)
+    summary = {k: full[k] for k in METRIC_KEYS}
+    for k in ("scenario", "control", "controller", "duration_s"):
+        summary[k] = full[k]
+    summary["wall_time_s"] = wall
+    for k in ("reference_joint_ned_m", "catenary_joint_ned_m", "u_trim_deg",
+              "final_joint_ned_m", "max_abs_error_east_m", "max_abs_error_down_m",
+              "max_abs_offset_east_m", "max_abs_offset_down_m", "joint_mode_switches",
+              "joint_slip_fraction"):
+        summary[k] = full[k]
     if out_dir is not None:
         from ..plots import closed_loop as cp
         from ..plots import save_figure
