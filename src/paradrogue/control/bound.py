@@ -1,0 +1,740 @@
+"""The clairvoyant reference: the smallest station-keeping error an open-loop command
+sequence achieves with the gusts and the receiver known in advance (beyond the paper).
+
+Decision variables: the four strut commands ``u_cmd_deg`` at every control period (zero-order
+hold), within the travel (holes 12..1) and, for lagged actuators, with the rate limit kept
+inactive: ``|u_cmd - u_act| / tau <= rate_max`` at each control sample (the lag then moves the
+actuator at most at that rate over the period, because under a held command the distance to
+the command only shrinks). Ideal actuators: ``u_act = u_cmd``.
+
+Variants (the error is the ball joint minus the reference in the east-down plane of tanker
+NED, docs/closed_loop.md; samples every ``dt_s`` with ``t >= window_s``):
+
+- ``"rms"``: a QP, minimise ``mean |e|^2 + lambda * mean (Delta u)^2``; ``Delta u`` the
+  command change per period [deg], ``lambda = smoothing`` (default 1e-9 m^2/deg^2: 10 deg^2
+  of mean squared change costs (0.1 mm)^2; it only removes the freedom of commands that do
+  not affect the window).
+- ``"minimax"``: an LP, minimise ``s`` subject to ``n_m . e_i <= s`` for the 16 outward
+  normals of a regular 16-gon circumscribing the circle (``s`` is the polygon norm: for every
+  e, ``cos(pi/16) |e| <= max_m n_m . e <= |e|``, so the optimal ``s`` is within 2 % below the
+  optimal 2-norm max of the linear model), plus the same kind of tiny smoothing
+  (``smoothing`` [m/deg^2] times the mean squared change, default 1e-7: 10 deg^2 -> 1 um),
+  which makes it a QP with linear constraints.
+
+Iteration (Gauss-Newton / sequential convex programming with a trust region): replay the
+command sequence in the nonlinear plant (:func:`replay`: ``integrate.run_kernel`` one control
+period at a time, carrying the state and the joint mode); linearise the one-period map along
+the replayed trajectory by central finite differences in minimal coordinates (each
+quaternion perturbed by a small body rotation ``q (x) exp(dphi / 2)``; the link's and the
+drogue's rotation 3 each, the link rates 2, the drogue rates 3, the actuator states 4 when
+lagged), keeping the per-step joint positions as outputs; solve the sparse convex problem
+(Clarabel; states and commands both variables, the linearised dynamics as equalities) for a
+step with ``|delta u| <= trust`` per command; replay the candidate; accept it if the replayed
+cost fell (ratio of actual to predicted reduction > 0.1), enlarge or shrink the trust region by
+that ratio. Converged: an accepted step whose replayed metric (RMS or max after ``window_s``)
+agrees with the linear prediction within ``tol`` and that was not cut by the trust region
+(the linear model's own optimum) or improved the metric by less than 1 %.
+
+Joint mode: a one-period call ends with the breakaway test of its last step made with the old
+command; the continuous loop makes that test with the new command. So the next period starts
+stuck if the joint was stuck before that last test (:func:`replay`), which reproduces the
+continuous run exactly (tests/verification/test_bound.py); carrying ``RawRun.final_mode``
+instead gives a spurious slip direction after such a breakaway (0.04 m of difference in an
+uncontrolled worst-case run).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..aero.struts import U_MAX_DEG, U_MIN_DEG
+from ..dynamics import chain
+from ..dynamics.chain import Work
+from ..dynamics.friction import MODE_SLIP, MODE_STICK
+from ..dynamics.integrate import run_kernel
+from ..dynamics.plant import PackedPlant
+from ..errors import DivergenceError, InputError, check_positive
+
+VARIANTS = ("rms", "minimax")
+N_POLYGON = 16  # sides of the polygon norm of the minimax variant
+RATE_MARGIN = 0.02  # the rate constraint holds 2 % below the limit (linearisation error)
+HOLD_MARGIN = 0.03  # the holding moment is kept 3 % below the breakaway moment M_s
+
+
+# ---------------------------------------------------------------- quaternion helpers
+def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product (scalar first), broadcasting over leading axes."""
+    a0, a1, a2, a3 = np.moveaxis(a, -1, 0)
+    b0, b1, b2, b3 = np.moveaxis(b, -1, 0)
+    return np.stack([a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
+                     a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
+                     a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
+                     a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0], axis=-1)
+
+
+def _qexp(phi: np.ndarray) -> np.ndarray:
+    """exp(phi / 2) as a unit quaternion (rotation by the vector phi [rad])."""
+    ang = np.linalg.norm(phi, axis=-1, keepdims=True)
+    half = 0.5 * ang
+    s = np.where(ang > 1e-300, np.sin(half) / np.where(ang > 1e-300, ang, 1.0), 0.5)
+    return np.concatenate([np.cos(half), s * phi], axis=-1)
+
+
+def _qlog_rel(q_nom: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """phi with q = q_nom (x) exp(phi / 2) (small rotations; sign-safe)."""
+    qc = q_nom * np.array([1.0, -1.0, -1.0, -1.0])
+    d = _qmul(qc, q)
+    sgn = np.where(d[..., :1] < 0.0, -1.0, 1.0)
+    d = d * sgn
+    v = d[..., 1:]
+    sn = np.linalg.norm(v, axis=-1, keepdims=True)
+    ang = 2.0 * np.arctan2(sn, d[..., :1])
+    scale = np.where(sn > 1e-300, ang / np.where(sn > 1e-300, sn, 1.0), 2.0)
+    return scale * v
+
+
+# ---------------------------------------------------------------- tangent coordinates
+@dataclass(frozen=True)
+class _Tangent:
+    """Minimal coordinates of the state: rotations of the N links and the drogue (3 each),
+    link rates (2 N), drogue rates (3), actuator states (4, lagged actuators only)."""
+
+    n_links: int
+    lagged: bool
+
+    @property
+    def size(self) -> int:
+        return 3 * (self.n_links + 1) + 2 * self.n_links + 3 + (4 if self.lagged else 0)
+
+    @property
+    def u_act(self) -> slice:
+        """Actuator-state entries (lagged only)."""
+        s = self.size
+        return slice(s - 4, s)
+
+    def retract(self, x: np.ndarray, d: np.ndarray) -> np.ndarray:
+        """x (+) d for rows d (m, size): states (m, nx)."""
+        n = self.n_links
+        out = np.repeat(x[None, :], d.shape[0], axis=0)
+        for i in range(n + 1):
+            q = x[4 * i:4 * i + 4]
+            out[:, 4 * i:4 * i + 4] = _qmul(q, _qexp(d[:, 3 * i:3 * i + 3]))
+        j = 3 * (n + 1)
+        out[:, 4 * (n + 1):4 * (n + 1) + 2 * n + 3] += d[:, j:j + 2 * n + 3]
+        if self.lagged:
+            out[:, -4:] += d[:, -4:]
+        return out
+
+    def difference(self, x_nom: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """x (-) x_nom for rows x (m, nx): (m, size)."""
+        n = self.n_links
+        out = np.zeros((x.shape[0], self.size))
+        for i in range(n + 1):
+            out[:, 3 * i:3 * i + 3] = _qlog_rel(x_nom[4 * i:4 * i + 4], x[:, 4 * i:4 * i + 4])
+        j = 3 * (n + 1)
+        out[:, j:j + 2 * n + 3] = x[:, 4 * (n + 1):4 * (n + 1) + 2 * n + 3] \
+            - x_nom[4 * (n + 1):4 * (n + 1) + 2 * n + 3]
+        if self.lagged:
+            out[:, -4:] = x[:, -4:] - x_nom[-4:]
+        return out
+
+    def steps(self) -> np.ndarray:
+        """Central-difference step per coordinate (rad, rad/s, deg)."""
+        n = self.n_links
+        h = np.concatenate([np.full(3 * (n + 1), 1e-6), np.full(2 * n + 3, 1e-6)])
+        if self.lagged:
+            h = np.concatenate([h, np.full(4, 1e-5)])
+        return h
+
+
+# ---------------------------------------------------------------- one-period stepper
+class _Stepper:
+    """``integrate.run_kernel`` open loop over one control period, preallocated (the same
+    call as ``integrate.run(plant, x, period, dt, u_open_deg=u, stick_at_start=..., t0_s=t)``
+    without its per-call set-up)."""
+
+    def __init__(self, plant: PackedPlant, dt_s: float, n_ctrl: int) -> None:
+        from ..estimation.sensors import off_arrays
+        from ..paper import U0_DEG
+
+        self.plant = plant
+        self.dt = float(dt_s)
+        self.n = int(n_ctrl)
+        nx = plant.layout.size
+        nrec = self.n + 2
+        self.args = plant.args
+        self.w = Work(plant.n_links).tuple()
+        self.K = np.zeros((4, 8))
+        self.u_trim = np.full(4, U0_DEG)
+        self.r_ref = np.zeros(3)
+        m_tot = plant.pp[chain.P_MD] + plant.pp[chain.P_ML] * plant.n_links
+        self.ke_max = 0.5 * m_tot * max(plant.true_airspeed_mps, 30.0) ** 2
+        self.t_out = np.zeros(nrec)
+        self.x_out = np.zeros((nrec, nx))
+        self.uc_out = np.zeros((nrec, 4))
+        self.mode_out = np.zeros(nrec, dtype=np.int64)
+        self.d_out = np.zeros((nrec, chain.D_SIZE))
+        self.z_out = np.zeros((nrec, 8))
+        self.status = np.zeros(4, dtype=np.int64)
+        s = off_arrays()
+        self.sens = (s["ints"], s["gain"], s["position_m"], s["velocity_mps"], s["control"])
+        self.y_hist = np.zeros((1, 4))
+
+    def step(self, x: np.ndarray, t0_s: float, stick: bool, u_deg: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray, bool]:
+        """(x at the period's end, joint NED at steps 1..n (n, 3), stuck at the next start)."""
+        xx = np.array(x, dtype=float)
+        mode0 = MODE_STICK if stick else MODE_SLIP
+        nr = run_kernel(xx, float(t0_s), self.dt, self.n, mode0,
+                        np.ascontiguousarray(u_deg, dtype=float), self.K, 0, 1, self.u_trim,
+                        self.r_ref, 0.0, self.ke_max, 1, self.args, self.w, self.t_out,
+                        self.x_out, self.uc_out, self.mode_out, self.d_out, self.status,
+                        *self.sens, self.y_hist, self.z_out)
+        if self.status[0] != 0 or nr != self.n + 1:
+            raise DivergenceError(f"open-loop replay diverged in the period from "
+                                  f"t = {t0_s:.3f} s (status {int(self.status[0])})")
+        # stuck before the last step's breakaway test (made with the old command)
+        stick_next = (self.mode_out[nr - 2] == MODE_STICK) or (self.mode_out[nr - 1]
+                                                               == MODE_STICK)
+        rj = self.d_out[1:nr, chain.D_RJ:chain.D_RJ + 3].copy()
+        return xx, rj, bool(stick_next)
+
+    def holds(self) -> tuple[np.ndarray, np.ndarray]:
+        """After :meth:`step`: the joint moment NED [N m] at steps 0..n-1 (n, 3) (the holding
+        moment where stuck) and whether each step passed the breakaway test stuck (n,)."""
+        m = self.n
+        return (self.d_out[:m, chain.D_JOINT_M:chain.D_JOINT_M + 3].copy(),
+                self.mode_out[:m] == MODE_STICK)
+
+
+# ---------------------------------------------------------------- replay
+@dataclass
+class Replay:
+    """The nonlinear plant under a command sequence: states at the control samples
+    (n + 1, nx), the joint stuck at each period's start (n,), sample times (m,) and the ball
+    joint NED (m, 3) at every integration step (m = n * steps per period + 1), the actuator
+    rate the lag demanded at each step, unclipped [deg/s] (m - 1, 4; lagged only, else
+    None), the joint-slip fraction of the steps, the joint moment at each step's start (the
+    holding moment where stuck) and whether each step ran stuck."""
+
+    x: np.ndarray
+    stick: np.ndarray
+    t_s: np.ndarray
+    joint_ned_m: np.ndarray
+    demanded_rate_deg_s: np.ndarray | None
+    slip_fraction: float
+    hold_ned_Nm: np.ndarray  # (n, steps per period, 3) joint moment at each step's start
+    stuck: np.ndarray  # (n, steps per period) the step ran stuck
+
+
+def replay(plant: PackedPlant, x0: np.ndarray, u_cmd_deg: np.ndarray, dt_s: float,
+           period_s: float, stick_at_start: bool = True, _stepper: _Stepper | None = None
+           ) -> Replay:
+    """Run ``u_cmd_deg`` (n, 4), one command per control period (zero-order hold), in the
+    nonlinear plant from ``x0`` at t = 0 (see the module docstring for the joint mode)."""
+    n_ctrl = _steps_per_period(dt_s, period_s)
+    u = np.asarray(u_cmd_deg, dtype=float)
+    stp = _stepper or _Stepper(plant, dt_s, n_ctrl)
+    n = u.shape[0]
+    xs = np.zeros((n + 1, plant.layout.size))
+    stick = np.zeros(n, dtype=bool)
+    rj = np.zeros((n * n_ctrl + 1, 3))
+    xs[0] = x0
+    s = bool(stick_at_start)
+    tau = float(plant.ap[chain.A_TAU])
+    rates = np.zeros((n * n_ctrl, 4)) if tau > 0.0 else None
+    slips = 0
+    hold = np.zeros((n, n_ctrl, 3))
+    stuck = np.zeros((n, n_ctrl), dtype=bool)
+    for k in range(n):
+        stick[k] = s
+        xe, r, s = stp.step(xs[k], k * period_s, s, u[k])
+        hold[k], stuck[k] = stp.holds()
+        if k == 0:
+            rj[0] = stp.d_out[0, chain.D_RJ:chain.D_RJ + 3]
+        rj[1 + k * n_ctrl:1 + (k + 1) * n_ctrl] = r
+        slips += int(np.sum(stp.mode_out[:n_ctrl] == MODE_SLIP))
+        if rates is not None:
+            ua = stp.x_out[:n_ctrl, plant.layout.u_act]
+            rates[k * n_ctrl:(k + 1) * n_ctrl] = (u[k] - ua) / tau
+        xs[k + 1] = xe
+    t = np.arange(n * n_ctrl + 1) * float(dt_s)
+    return Replay(xs, stick, t, rj, rates, slips / max(1, n * n_ctrl), hold, stuck)
+
+
+def _steps_per_period(dt_s: float, period_s: float) -> int:
+    dt = check_positive("dt_s", dt_s, "s")
+    per = check_positive("period_s", period_s, "s")
+    n = int(round(per / dt))
+    if n < 1 or abs(n * dt - per) > 1e-9:
+        raise InputError("period_s", period_s, f"must be a multiple of dt_s = {dt}")
+    return n
+
+
+# ---------------------------------------------------------------- linearisation
+def _linearise(stp: _Stepper, tg: _Tangent, rp: Replay, u: np.ndarray, period_s: float):
+    """Per period k: A (n, ns, ns), B (n, ns, 4), output Jacobians of the joint east/down at
+    steps 1..n_ctrl: C (n, n_ctrl, 2, ns), D (n, n_ctrl, 2, 4); central differences."""
+    n = u.shape[0]
+    ns = tg.size
+    m = stp.n
+    h_x = tg.steps()
+    h_u = 1e-5
+    A = np.zeros((n, ns, ns))
+    B = np.zeros((n, ns, 4))
+    C = np.zeros((n, m, 2, ns))
+    D = np.zeros((n, m, 2, 4))
+    Hx = np.zeros((n, m, 3, ns))
+    Hu = np.zeros((n, m, 3, 4))
+    eye = np.diag(h_x)
+    for k in range(n):
+        xk = rp.x[k]
+        t0 = k * period_s
+        st = bool(rp.stick[k])
+        xp = tg.retract(xk, eye)
+        xm = tg.retract(xk, -eye)
+        ends = np.zeros((2 * ns, xk.size))
+        outs = np.zeros((2 * ns, m, 2))
+        hs = np.zeros((2 * ns, m, 3))
+        for j in range(ns):
+            ends[j], r, _ = stp.step(xp[j], t0, st, u[k])
+            outs[j] = r[:, 1:3]
+            hs[j] = stp.holds()[0]
+            ends[ns + j], r, _ = stp.step(xm[j], t0, st, u[k])
+            outs[ns + j] = r[:, 1:3]
+            hs[ns + j] = stp.holds()[0]
+        xe = rp.x[k + 1]
+        dp = tg.difference(xe, ends[:ns])
+        dm = tg.difference(xe, ends[ns:])
+        A[k] = ((dp - dm) / (2.0 * h_x[:, None])).T
+        C[k] = np.moveaxis((outs[:ns] - outs[ns:]) / (2.0 * h_x[:, None, None]), 0, -1)
+        Hx[k] = np.moveaxis((hs[:ns] - hs[ns:]) / (2.0 * h_x[:, None, None]), 0, -1)
+        endu = np.zeros((8, xk.size))
+        outu = np.zeros((8, m, 2))
+        hu = np.zeros((8, m, 3))
+        for j in range(4):
+            for s_, sg in ((0, 1.0), (4, -1.0)):
+                uu = u[k].copy()
+                uu[j] += sg * h_u
+                endu[s_ + j], r, _ = stp.step(xk, t0, st, uu)
+                outu[s_ + j] = r[:, 1:3]
+                hu[s_ + j] = stp.holds()[0]
+        dp = tg.difference(xe, endu[:4])
+        dm = tg.difference(xe, endu[4:])
+        B[k] = ((dp - dm) / (2.0 * h_u)).T
+        D[k] = np.moveaxis((outu[:4] - outu[4:]) / (2.0 * h_u), 0, -1)
+        Hu[k] = np.moveaxis((hu[:4] - hu[4:]) / (2.0 * h_u), 0, -1)
+    return A, B, C, D, Hx, Hu
+
+
+# ---------------------------------------------------------------- the convex step
+@dataclass
+class _Lin:
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    r: np.ndarray  # (n, n_ctrl, 2) the replayed error at steps 1..n_ctrl of each period
+    window: np.ndarray  # (n, n_ctrl) bool: samples in the cost
+    Hx: np.ndarray  # (n, n_ctrl, 3, ns) holding moment at steps 0..n_ctrl-1 of each period
+    Hu: np.ndarray  # (n, n_ctrl, 3, 4)
+    hold: np.ndarray  # (n, n_ctrl, 3) replayed joint moment [N m]
+    stuck: np.ndarray  # (n, n_ctrl) stuck steps (the holding moment is constrained there)
+
+
+def _structure(lin: _Lin, ns: int):
+    """Sparse output map: rows (2 per window sample) over z = [d_1..d_n, du_0..du_{n-1}]:
+    e_pred = r + L z."""
+    n, m = lin.window.shape
+    nz = n * ns + 4 * n
+    rows, cols, vals = [], [], []
+    rvec = []
+    row = 0
+    for k in range(n):
+        for j in range(m):
+            if not lin.window[k, j]:
+                continue
+            for a in range(2):
+                if k > 0:
+                    rows.extend([row] * ns)
+                    cols.extend(range((k - 1) * ns, k * ns))
+                    vals.extend(lin.C[k, j, a])
+                rows.extend([row] * 4)
+                cols.extend(range(n * ns + 4 * k, n * ns + 4 * k + 4))
+                vals.extend(lin.D[k, j, a])
+                rvec.append(lin.r[k, j, a])
+                row += 1
+    L = sp.csr_matrix((vals, (rows, cols)), shape=(row, nz))
+    return L, np.asarray(rvec)
+
+
+def _dynamics_rows(lin: _Lin, ns: int) -> sp.csr_matrix:
+    """d_{k+1} - A_k d_k - B_k du_k = 0 for k = 0..n-1 (d_0 = 0)."""
+    n = lin.A.shape[0]
+    nz = n * ns + 4 * n
+    rows, cols, vals = [], [], []
+    for k in range(n):
+        r0 = k * ns
+        if k > 0:
+            ii, jj = np.meshgrid(np.arange(ns), np.arange(ns), indexing="ij")
+            rows.append((r0 + ii).ravel())
+            cols.append(((k - 1) * ns + jj).ravel())
+            vals.append(-lin.A[k].ravel())
+        ii, jj = np.meshgrid(np.arange(ns), np.arange(4), indexing="ij")
+        rows.append((r0 + ii).ravel())
+        cols.append((n * ns + 4 * k + jj).ravel())
+        vals.append(-lin.B[k].ravel())
+    E = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                      shape=(n * ns, nz))
+    return (sp.eye(n * ns, nz, format="csr") + E).tocsr()
+
+
+def _hold_cones(lin: _Lin, ns: int, nzt: int, limit: float):
+    """Second-order cones |M_h + Hx d_k + Hu du_k| <= limit at the stuck steps: rows of
+    ``b - A z`` in Clarabel's form, 4 per step (limit, then the three moment components)."""
+    n, m = lin.stuck.shape
+    rows, cols, vals, b = [], [], [], []
+    row = 0
+    cnt = 0
+    for k in range(n):
+        for j in range(m):
+            if not lin.stuck[k, j]:
+                continue
+            b.append(limit)
+            for a in range(3):
+                r_ = row + 1 + a
+                if k > 0:
+                    rows.extend([r_] * ns)
+                    cols.extend(range((k - 1) * ns, k * ns))
+                    vals.extend(-lin.Hx[k, j, a])
+                rows.extend([r_] * 4)
+                cols.extend(range(n * ns + 4 * k, n * ns + 4 * k + 4))
+                vals.extend(-lin.Hu[k, j, a])
+                b.append(lin.hold[k, j, a])
+            row += 4
+            cnt += 1
+    S = sp.csr_matrix((vals, (rows, cols)), shape=(row, nzt))
+    return S, np.asarray(b, dtype=float), cnt
+
+
+def _difference_operator(n: int) -> sp.csr_matrix:
+    """(4 (n-1), 4 n): u_{k+1} - u_k per actuator."""
+    if n < 2:
+        return sp.csr_matrix((0, 4 * n))
+    d = sp.diags([-np.ones(4 * (n - 1)), np.ones(4 * (n - 1))], [0, 4],
+                 shape=(4 * (n - 1), 4 * n))
+    return d.tocsr()
+
+
+def _solve_step(lin: _Lin, ns: int, u: np.ndarray, act_u: np.ndarray | None,
+                trust_deg: float, variant: str, smoothing: float, rate_bound_deg: float | None,
+                scale: float, hold_limit_Nm: float | None):
+    """The convex subproblem; returns (du (n, 4), predicted errors (n_w, 2))."""
+    import clarabel
+
+    n = u.shape[0]
+    nu = 4 * n
+    nzx = n * ns + nu
+    L, r = _structure(lin, ns)
+    nw = r.size // 2
+    Dd = _difference_operator(n)
+    ucat = u.ravel()
+    Aeq = _dynamics_rows(lin, ns)
+    # command bounds: travel and trust region
+    sel_u = sp.hstack([sp.csr_matrix((nu, n * ns)), sp.eye(nu)]).tocsr()
+    ub = np.minimum(U_MAX_DEG - ucat, trust_deg)
+    lb = np.minimum(ucat - U_MIN_DEG, trust_deg)
+    ub = np.maximum(ub, 0.0)
+    lb = np.maximum(lb, 0.0)
+    ineq = [sel_u, -sel_u]
+    bineq = [ub, lb]
+    if rate_bound_deg is not None:
+        # |u_k + du_k - (a_k + da_k)| <= tau rate_max (1 - margin); da_0 = 0
+        rows, cols, vals = [], [], []
+        ia = np.arange(ns - 4, ns)
+        for k in range(n):
+            for j in range(4):
+                rr = 4 * k + j
+                rows.append(rr)
+                cols.append(n * ns + 4 * k + j)
+                vals.append(1.0)
+                if k > 0:
+                    rows.append(rr)
+                    cols.append((k - 1) * ns + ia[j])
+                    vals.append(-1.0)
+        R = sp.csr_matrix((vals, (rows, cols)), shape=(nu, nzx))
+        gap = (ucat - act_u.ravel())
+        ineq += [R, -R]
+        bineq += [rate_bound_deg - gap, rate_bound_deg + gap]
+    Dfull = sp.hstack([sp.csr_matrix((Dd.shape[0], n * ns)), Dd]).tocsr()
+    du_now = Dd @ ucat
+    nchg = max(1, Dd.shape[0])
+    if variant == "rms":
+        nzt = nzx
+        P = (2.0 / nw) * (L.T @ L) + (2.0 * smoothing / nchg) * (Dfull.T @ Dfull)
+        q = (2.0 / nw) * (L.T @ r) + (2.0 * smoothing / nchg) * (Dfull.T @ du_now)
+        P, q = P / scale, q / scale
+        Aeq_t = Aeq
+        G = sp.vstack(ineq).tocsr()
+        h = np.concatenate(bineq)
+    else:
+        nzt = nzx + 1
+        P = (2.0 * smoothing / nchg) * (Dfull.T @ Dfull)
+        P = sp.block_diag([P, sp.csr_matrix((1, 1))]).tocsr()
+        q = np.concatenate([(2.0 * smoothing / nchg) * (Dfull.T @ du_now), [1.0]])
+        P, q = P / scale, q / scale
+        ang = 2.0 * np.pi * np.arange(N_POLYGON) / N_POLYGON
+        nrm = np.column_stack([np.cos(ang), np.sin(ang)])  # (16, 2) outward normals
+        Le, Ld = L[0::2], L[1::2]
+        re, rd = r[0::2], r[1::2]
+        poly = [sp.hstack([nrm[mm, 0] * Le + nrm[mm, 1] * Ld, -sp.csr_matrix(
+            np.ones((nw, 1)))]) for mm in range(N_POLYGON)]
+        hp = [-(nrm[mm, 0] * re + nrm[mm, 1] * rd) for mm in range(N_POLYGON)]
+        ineq = [sp.hstack([g, sp.csr_matrix((g.shape[0], 1))]) for g in ineq]
+        Aeq_t = sp.hstack([Aeq, sp.csr_matrix((Aeq.shape[0], 1))])
+        G = sp.vstack(ineq + poly).tocsr()
+        h = np.concatenate(bineq + hp)
+    blocks = [Aeq_t, G]
+    bvec = [np.zeros(Aeq_t.shape[0]), h]
+    cones = [clarabel.ZeroConeT(Aeq_t.shape[0]), clarabel.NonnegativeConeT(G.shape[0])]
+    if hold_limit_Nm is not None:
+        S, bs, n_soc = _hold_cones(lin, ns, nzt, hold_limit_Nm)
+        if n_soc:
+            blocks.append(S)
+            bvec.append(bs)
+            cones += [clarabel.SecondOrderConeT(4)] * n_soc
+    Aall = sp.vstack(blocks).tocsc()
+    ball = np.concatenate(bvec)
+    st = clarabel.DefaultSettings()
+    st.verbose = False
+    st.max_iter = 200
+    solver = clarabel.DefaultSolver(sp.triu(P).tocsc(), q, Aall, ball, cones, st)
+    sol = solver.solve()
+    status = str(sol.status)
+    if "Solved" not in status:
+        raise RuntimeError(f"clarabel: {status}")
+    z = np.asarray(sol.x)[:nzt]
+    du = z[n * ns:nzx].reshape(n, 4)
+    e_pred = (r + L @ z[:nzx]).reshape(-1, 2)
+    return du, e_pred
+
+
+# ---------------------------------------------------------------- result and driver
+@dataclass
+class BoundResult:
+    """Result of :func:`clairvoyant_bound`. Errors [m] over the samples with t >= window_s:
+    ``predicted_*`` the linear model's value at the returned commands (made at the last
+    linearisation), ``replay_*`` the nonlinear plant's. ``history`` one dict per iteration
+    (trust region, predicted and replayed metric, accepted)."""
+
+    variant: str
+    u_cmd_deg: np.ndarray  # (n_periods, 4)
+    t_s: np.ndarray  # (m,) sample times of the replay
+    error_en_m: np.ndarray  # (m, 2) replayed e_E, e_D
+    predicted_rms_error_after_5s_m: float
+    predicted_max_error_after_5s_m: float
+    replay_rms_error_after_5s_m: float
+    replay_max_error_after_5s_m: float
+    iterations: int
+    solve_time_s: float
+    converged: bool
+    window_s: float
+    max_demanded_rate_deg_s: float | None  # lagged: largest |u_cmd - u_act| / tau
+    rate_limit_bound: bool  # the rate limit acted in the replay
+    joint_slip_fraction: float
+    history: list[dict] = field(default_factory=list)
+
+    def summary(self) -> dict:
+        """JSON-ready numbers (no arrays)."""
+        return {"variant": self.variant,
+                "predicted_rms_error_after_5s_m": self.predicted_rms_error_after_5s_m,
+                "predicted_max_error_after_5s_m": self.predicted_max_error_after_5s_m,
+                "replay_rms_error_after_5s_m": self.replay_rms_error_after_5s_m,
+                "replay_max_error_after_5s_m": self.replay_max_error_after_5s_m,
+                "iterations": self.iterations, "solve_time_s": self.solve_time_s,
+                "converged": self.converged, "window_s": self.window_s,
+                "max_demanded_rate_deg_s": self.max_demanded_rate_deg_s,
+                "rate_limit_bound": self.rate_limit_bound,
+                "joint_slip_fraction": self.joint_slip_fraction,
+                "history": self.history}
+
+
+def _metrics(err: np.ndarray) -> tuple[float, float]:
+    mag = np.hypot(err[:, 0], err[:, 1])
+    return float(np.sqrt(np.mean(mag**2))), float(mag.max())
+
+
+def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, duration_s: float,
+                      dt_s: float, period_s: float, u_init_deg, *, variant: str = "rms",
+                      window_s: float = 5.0, max_iterations: int = 30, tol: float = 0.10,
+                      smoothing: float | None = None, trust_deg: float = 5.0,
+                      stick_at_start: bool = True, keep_stuck: bool = True) -> BoundResult:
+    """The best open-loop command sequence with perfect foresight (module docstring).
+
+    Parameters
+    ----------
+    plant : PackedPlant
+        The plant with its disturbances (gusts, receiver) packed; its actuator model sets
+        the constraints (``ap``: travel, lag ``tau``, rate limit).
+    x0 : ndarray
+        Initial state at t = 0.
+    reference_ned_m : array_like (3,)
+        The ball joint's reference position, tanker NED [m].
+    duration_s, dt_s, period_s : float
+        Run length, integration step and control period [s] (multiples of each other).
+    u_init_deg : array_like (4,) or (n_periods, 4)
+        First guess of the commands [deg] (clipped to the travel).
+    variant : {"rms", "minimax"}
+        Minimise the mean square (QP) or the max (polygon-norm LP) of |e| after ``window_s``.
+    window_s : float
+        Start of the cost window [s] (the paper's "within 5 s").
+    max_iterations : int
+        Replays of candidate steps at most.
+    tol : float
+        Replayed and predicted metric must agree to this fraction.
+    smoothing : float, optional
+        Weight of the mean squared command change: m^2/deg^2 (rms, default 1e-9) or m/deg^2
+        (minimax, default 1e-7).
+    trust_deg : float
+        Initial trust region, max |change of a command| per iteration [deg].
+    stick_at_start : bool
+        The joint is stuck at t = 0.
+
+    Returns
+    -------
+    BoundResult
+    """
+    t_start = time.perf_counter()
+    if variant not in VARIANTS:
+        raise InputError("variant", variant, f"must be one of {', '.join(VARIANTS)}")
+    n_ctrl = _steps_per_period(dt_s, period_s)
+    dur = check_positive("duration_s", duration_s, "s")
+    n = int(round(dur / period_s))
+    if n < 1 or abs(n * period_s - dur) > 1e-9 * max(1.0, dur):
+        raise InputError("duration_s", duration_s, f"must be a multiple of period_s = "
+                         f"{period_s}")
+    if not 0.0 <= float(window_s) < dur:
+        raise InputError("window_s", window_s, f"must be within [0, duration_s = {dur})")
+    check_positive("tol", tol)
+    check_positive("trust_deg", trust_deg, "deg")
+    if int(max_iterations) < 1:
+        raise InputError("max_iterations", max_iterations, "must be >= 1")
+    ref = np.asarray(reference_ned_m, dtype=float).reshape(-1)
+    if ref.size != 3 or not np.all(np.isfinite(ref)):
+        raise InputError("reference_ned_m", reference_ned_m, "must be 3 finite numbers [m]")
+    x0 = np.asarray(x0, dtype=float).reshape(-1)
+    if x0.size != plant.layout.size or not np.all(np.isfinite(x0)):
+        raise InputError("x0", x0.size, f"state must have {plant.layout.size} finite entries")
+    u0 = np.asarray(u_init_deg, dtype=float)
+    if u0.shape == (4,):
+        u0 = np.tile(u0, (n, 1))
+    if u0.shape != (n, 4) or not np.all(np.isfinite(u0)):
+        raise InputError("u_init_deg", u0.shape, f"must be (4,) or ({n}, 4) finite angles")
+    if smoothing is None:
+        smoothing = 1e-9 if variant == "rms" else 1e-7
+    if smoothing < 0.0:
+        raise InputError("smoothing", smoothing, "must be >= 0")
+    umin = float(max(U_MIN_DEG, plant.ap[chain.A_UMIN]))
+    umax = float(min(U_MAX_DEG, plant.ap[chain.A_UMAX]))
+    u = np.clip(u0, umin, umax)
+    tau = float(plant.ap[chain.A_TAU])
+    rate_max = float(plant.ap[chain.A_RATE])
+    lagged = tau > 0.0
+    rate_bound = tau * rate_max * (1.0 - RATE_MARGIN) if lagged and math.isfinite(
+        rate_max) else None
+    hold_limit = None
+    if keep_stuck and int(plant.pp[chain.P_FRICTION]) == 2:
+        hold_limit = float(plant.pp[chain.P_MS]) * (1.0 - HOLD_MARGIN)
+    tg = _Tangent(plant.n_links, lagged)
+    stp = _Stepper(plant, dt_s, n_ctrl)
+
+    t_grid = np.arange(n * n_ctrl + 1) * float(dt_s)
+    in_win = t_grid >= float(window_s) - 1e-9
+    win = in_win[1:].reshape(n, n_ctrl)
+
+    def evaluate(uu):
+        rp = replay(plant, x0, uu, dt_s, period_s, stick_at_start, stp)
+        err = rp.joint_ned_m[:, 1:3] - ref[1:3]
+        rms, mx = _metrics(err[in_win])
+        return rp, err, rms, mx
+
+    def cost(rms, mx):
+        return rms**2 if variant == "rms" else mx
+
+    rp, err, rms, mx = evaluate(u)
+    j_cur = cost(rms, mx)
+    history: list[dict] = []
+    pred_rms, pred_mx = rms, mx
+    converged = False
+    trust = float(trust_deg)
+    it = 0
+    full = umax - umin
+    replays = 1
+    while it < int(max_iterations):
+        it += 1
+        A, B, C, D, Hx, Hu = _linearise(stp, tg, rp, u, period_s)
+        lin = _Lin(A, B, C, D, err[1:].reshape(n, n_ctrl, 2), win, Hx, Hu, rp.hold_ned_Nm,
+                   rp.stuck)
+        act = rp.x[:n, plant.layout.u_act] if lagged else None
+
+        def solve(tr, lin=lin, act=act, u=u, j_cur=j_cur):
+            du, e_pred = _solve_step(lin, tg.size, u, act, tr, variant, smoothing,
+                                     rate_bound, max(j_cur, 1e-12), hold_limit)
+            return du, _metrics(e_pred)
+
+        # the linear model's optimum about the current trajectory: the convergence test
+        du_f, (f_rms, f_mx) = solve(full)
+        pred_rms, pred_mx = f_rms, f_mx
+        m_cur, m_free = (rms, f_rms) if variant == "rms" else (mx, f_mx)
+        rec = {"iteration": it, "replay_rms_m": rms, "replay_max_m": mx,
+               "predicted_rms_m": f_rms, "predicted_max_m": f_mx, "trust_deg": trust}
+        if abs(m_cur - m_free) <= tol * m_cur:
+            converged = True
+            rec["accepted"] = True
+            history.append(rec)
+            break
+        # a step: the full one if inside the trust region, else the trust-region step
+        accepted = False
+        while trust > 1e-4:
+            if float(np.abs(du_f).max()) <= trust:
+                du, (p_rms, p_mx) = du_f, (f_rms, f_mx)
+            else:
+                du, (p_rms, p_mx) = solve(trust)
+            j_pred = cost(p_rms, p_mx)
+            u_new = np.clip(u + du, umin, umax)
+            replays += 1
+            try:
+                rp_n, err_n, rms_n, mx_n = evaluate(u_new)
+                j_new = cost(rms_n, mx_n)
+            except DivergenceError:
+                j_new = math.inf
+            red_pred = j_cur - j_pred
+            ratio = (j_cur - j_new) / red_pred if red_pred > 0.0 else -math.inf
+            cut = float(np.abs(du).max()) >= 0.999 * trust
+            if j_new < j_cur and ratio > 0.1:
+                accepted = True
+                u, rp, err, rms, mx, j_cur = u_new, rp_n, err_n, rms_n, mx_n, j_new
+                if ratio > 0.75 and cut:
+                    trust = min(2.0 * trust, full)
+                elif ratio < 0.25:
+                    trust *= 0.5
+                break
+            trust = 0.25 * float(np.abs(du).max())
+        rec.update({"accepted": accepted, "replays": replays})
+        history.append(rec)
+        if not accepted:
+            break
+    rates = None if rp.demanded_rate_deg_s is None else float(
+        np.abs(rp.demanded_rate_deg_s).max())
+    bound = bool(rates is not None and rates > rate_max * (1.0 + 1e-9))
+    return BoundResult(variant, u, t_grid, err, pred_rms, pred_mx, rms, mx, it,
+                       time.perf_counter() - t_start, converged, float(window_s), rates, bound,
+                       rp.slip_fraction, history)
+
+
+__all__ = ["clairvoyant_bound", "BoundResult", "replay", "Replay", "VARIANTS"]
