@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -394,10 +394,13 @@ def _dynamics_rows(lin: _Lin, ns: int) -> sp.csr_matrix:
     return (sp.eye(n * ns, nz, format="csr") + E).tocsr()
 
 
-def _hold_cones(lin: _Lin, ns: int, nzt: int, limit: float):
-    """Second-order cones |M_h + Hx d_k + Hu du_k| <= limit at the stuck steps: rows of
-    ``b - A z`` in Clarabel's form, 4 per step (limit, then the three moment components)."""
+def _hold_cones(lin: _Lin, ns: int, limit: float):
+    """Second-order cones ``|M_h + Hx d_k + Hu du_k| <= limit + sigma_i`` at the stuck steps,
+    ``sigma_i >= 0`` a penalised slack: rows of ``b - A z`` in Clarabel's form over the
+    columns [d, du] (the slack's -1 in the first row of each cone is added by the caller),
+    4 rows per step (the limit, then the three moment components)."""
     n, m = lin.stuck.shape
+    nzx = n * ns + 4 * n
     rows, cols, vals, b = [], [], [], []
     row = 0
     cnt = 0
@@ -418,7 +421,7 @@ def _hold_cones(lin: _Lin, ns: int, nzt: int, limit: float):
                 b.append(lin.hold[k, j, a])
             row += 4
             cnt += 1
-    S = sp.csr_matrix((vals, (rows, cols)), shape=(row, nzt))
+    S = sp.csr_matrix((vals, (rows, cols)), shape=(row, nzx))
     return S, np.asarray(b, dtype=float), cnt
 
 
@@ -433,24 +436,26 @@ def _difference_operator(n: int) -> sp.csr_matrix:
 
 def _solve_step(lin: _Lin, ns: int, u: np.ndarray, act_u: np.ndarray | None,
                 trust_deg: float, variant: str, smoothing: float, rate_bound_deg: float | None,
-                scale: float, hold_limit_Nm: float | None):
-    """The convex subproblem; returns (du (n, 4), predicted errors (n_w, 2))."""
+                scale: float, hold_limit_Nm: float | None, penalty: float,
+                travel: tuple[float, float]):
+    """The convex subproblem. Columns z = [d_1..d_n, du_0..du_{n-1}, (s: minimax),
+    sigma (one slack per holding-moment cone)]. Returns (du (n, 4), predicted errors (n_w, 2),
+    predicted mean violation of the holding-moment limit [N m])."""
     import clarabel
 
     n = u.shape[0]
     nu = 4 * n
     nzx = n * ns + nu
+    n_steps = lin.stuck.size
     L, r = _structure(lin, ns)
     nw = r.size // 2
     Dd = _difference_operator(n)
     ucat = u.ravel()
     Aeq = _dynamics_rows(lin, ns)
-    # command bounds: travel and trust region
+    # command bounds: travel and trust region (u stays inside the travel: lb, ub >= 0)
     sel_u = sp.hstack([sp.csr_matrix((nu, n * ns)), sp.eye(nu)]).tocsr()
-    ub = np.minimum(U_MAX_DEG - ucat, trust_deg)
-    lb = np.minimum(ucat - U_MIN_DEG, trust_deg)
-    ub = np.maximum(ub, 0.0)
-    lb = np.maximum(lb, 0.0)
+    ub = np.maximum(np.minimum(travel[1] - ucat, trust_deg), 0.0)
+    lb = np.maximum(np.minimum(ucat - travel[0], trust_deg), 0.0)
     ineq = [sel_u, -sel_u]
     bineq = [ub, lb]
     if rate_bound_deg is not None:
@@ -469,59 +474,78 @@ def _solve_step(lin: _Lin, ns: int, u: np.ndarray, act_u: np.ndarray | None,
                     vals.append(-1.0)
         R = sp.csr_matrix((vals, (rows, cols)), shape=(nu, nzx))
         gap = (ucat - act_u.ravel())
+        rb = np.maximum(rate_bound_deg, np.abs(gap))  # the zero step stays feasible
         ineq += [R, -R]
-        bineq += [rate_bound_deg - gap, rate_bound_deg + gap]
+        bineq += [rb - gap, rb + gap]
     Dfull = sp.hstack([sp.csr_matrix((Dd.shape[0], n * ns)), Dd]).tocsr()
     du_now = Dd @ ucat
     nchg = max(1, Dd.shape[0])
+    P = (2.0 * smoothing / nchg) * (Dfull.T @ Dfull)
+    q = (2.0 * smoothing / nchg) * (Dfull.T @ du_now)
+    poly, hp = [], []
     if variant == "rms":
-        nzt = nzx
-        P = (2.0 / nw) * (L.T @ L) + (2.0 * smoothing / nchg) * (Dfull.T @ Dfull)
-        q = (2.0 / nw) * (L.T @ r) + (2.0 * smoothing / nchg) * (Dfull.T @ du_now)
-        P, q = P / scale, q / scale
-        Aeq_t = Aeq
-        G = sp.vstack(ineq).tocsr()
-        h = np.concatenate(bineq)
+        P = P + (2.0 / nw) * (L.T @ L)
+        q = q + (2.0 / nw) * (L.T @ r)
+        n_s = 0
     else:
-        nzt = nzx + 1
-        P = (2.0 * smoothing / nchg) * (Dfull.T @ Dfull)
-        P = sp.block_diag([P, sp.csr_matrix((1, 1))]).tocsr()
-        q = np.concatenate([(2.0 * smoothing / nchg) * (Dfull.T @ du_now), [1.0]])
-        P, q = P / scale, q / scale
+        n_s = 1
         ang = 2.0 * np.pi * np.arange(N_POLYGON) / N_POLYGON
         nrm = np.column_stack([np.cos(ang), np.sin(ang)])  # (16, 2) outward normals
         Le, Ld = L[0::2], L[1::2]
         re, rd = r[0::2], r[1::2]
-        poly = [sp.hstack([nrm[mm, 0] * Le + nrm[mm, 1] * Ld, -sp.csr_matrix(
-            np.ones((nw, 1)))]) for mm in range(N_POLYGON)]
+        poly = [nrm[mm, 0] * Le + nrm[mm, 1] * Ld for mm in range(N_POLYGON)]
         hp = [-(nrm[mm, 0] * re + nrm[mm, 1] * rd) for mm in range(N_POLYGON)]
-        ineq = [sp.hstack([g, sp.csr_matrix((g.shape[0], 1))]) for g in ineq]
-        Aeq_t = sp.hstack([Aeq, sp.csr_matrix((Aeq.shape[0], 1))])
-        G = sp.vstack(ineq + poly).tocsr()
-        h = np.concatenate(bineq + hp)
+    S = None
+    n_soc = 0
+    if hold_limit_Nm is not None:
+        S, bs, n_soc = _hold_cones(lin, ns, hold_limit_Nm)
+
+    def widen(M, extra=None):
+        """M over [d, du] -> over all columns; ``extra`` (rows, n_s + n_soc) appended."""
+        ex = sp.csr_matrix((M.shape[0], n_s + n_soc)) if extra is None else extra
+        return sp.hstack([M, ex]).tocsr()
+
+    Aeq_t = widen(Aeq)
+    G_rows = [widen(g) for g in ineq]
+    h_rows = list(bineq)
+    if n_s:
+        for g, hh in zip(poly, hp, strict=True):  # n . e_i - s <= 0
+            ex = sp.hstack([-sp.csr_matrix(np.ones((g.shape[0], 1))),
+                            sp.csr_matrix((g.shape[0], n_soc))])
+            G_rows.append(widen(g, ex))
+            h_rows.append(hh)
+    if n_soc:  # sigma >= 0
+        G_rows.append(sp.hstack([sp.csr_matrix((n_soc, nzx + n_s)), -sp.eye(n_soc)]).tocsr())
+        h_rows.append(np.zeros(n_soc))
+    G = sp.vstack(G_rows).tocsr()
+    h = np.concatenate(h_rows)
     blocks = [Aeq_t, G]
     bvec = [np.zeros(Aeq_t.shape[0]), h]
     cones = [clarabel.ZeroConeT(Aeq_t.shape[0]), clarabel.NonnegativeConeT(G.shape[0])]
-    if hold_limit_Nm is not None:
-        S, bs, n_soc = _hold_cones(lin, ns, nzt, hold_limit_Nm)
-        if n_soc:
-            blocks.append(S)
-            bvec.append(bs)
-            cones += [clarabel.SecondOrderConeT(4)] * n_soc
+    if n_soc:
+        sl = sp.csr_matrix((-np.ones(n_soc), (4 * np.arange(n_soc), np.arange(n_soc))),
+                           shape=(4 * n_soc, n_soc))  # limit + sigma in each cone's head
+        blocks.append(sp.hstack([S, sp.csr_matrix((4 * n_soc, n_s)), sl]).tocsr())
+        bvec.append(bs)
+        cones += [clarabel.SecondOrderConeT(4)] * n_soc
+    P = sp.block_diag([P, sp.csr_matrix((n_s + n_soc, n_s + n_soc))]).tocsc()
+    q = np.concatenate([q, np.ones(n_s), np.full(n_soc, penalty / n_steps)])
     Aall = sp.vstack(blocks).tocsc()
     ball = np.concatenate(bvec)
     st = clarabel.DefaultSettings()
     st.verbose = False
     st.max_iter = 200
-    solver = clarabel.DefaultSolver(sp.triu(P).tocsc(), q, Aall, ball, cones, st)
+    solver = clarabel.DefaultSolver(sp.triu(P / scale).tocsc(), q / scale, Aall, ball, cones,
+                                    st)
     sol = solver.solve()
     status = str(sol.status)
     if "Solved" not in status:
         raise RuntimeError(f"clarabel: {status}")
-    z = np.asarray(sol.x)[:nzt]
+    z = np.asarray(sol.x)
     du = z[n * ns:nzx].reshape(n, 4)
     e_pred = (r + L @ z[:nzx]).reshape(-1, 2)
-    return du, e_pred
+    viol = float(np.sum(np.maximum(z[nzx + n_s:], 0.0)) / n_steps) if n_soc else 0.0
+    return du, e_pred, viol
 
 
 # ---------------------------------------------------------------- result and driver
@@ -547,6 +571,8 @@ class BoundResult:
     max_demanded_rate_deg_s: float | None  # lagged: largest |u_cmd - u_act| / tau
     rate_limit_bound: bool  # the rate limit acted in the replay
     joint_slip_fraction: float
+    max_holding_moment_Nm: float  # largest holding moment of the stuck joint in the replay
+    replays: int  # nonlinear replays of candidate sequences
     history: list[dict] = field(default_factory=list)
 
     def summary(self) -> dict:
@@ -561,7 +587,8 @@ class BoundResult:
                 "max_demanded_rate_deg_s": self.max_demanded_rate_deg_s,
                 "rate_limit_bound": self.rate_limit_bound,
                 "joint_slip_fraction": self.joint_slip_fraction,
-                "history": self.history}
+                "max_holding_moment_Nm": self.max_holding_moment_Nm,
+                "replays": self.replays, "history": self.history}
 
 
 def _metrics(err: np.ndarray) -> tuple[float, float]:
@@ -573,7 +600,8 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
                       dt_s: float, period_s: float, u_init_deg, *, variant: str = "rms",
                       window_s: float = 5.0, max_iterations: int = 30, tol: float = 0.10,
                       smoothing: float | None = None, trust_deg: float = 5.0,
-                      stick_at_start: bool = True, keep_stuck: bool = True) -> BoundResult:
+                      stick_at_start: bool = True, keep_stuck: bool = True,
+                      penalty: float | None = None) -> BoundResult:
     """The best open-loop command sequence with perfect foresight (module docstring).
 
     Parameters
@@ -647,27 +675,41 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
     lagged = tau > 0.0
     rate_bound = tau * rate_max * (1.0 - RATE_MARGIN) if lagged and math.isfinite(
         rate_max) else None
+    # the stuck joint (stick-slip plant): optimise on the same plant with the joint held
+    # stuck (no breakaway: a smooth plant) and keep its holding moment below M_s; such a
+    # sequence never breaks the joint away in the real plant, where it is then replayed
     hold_limit = None
-    if keep_stuck and int(plant.pp[chain.P_FRICTION]) == 2:
-        hold_limit = float(plant.pp[chain.P_MS]) * (1.0 - HOLD_MARGIN)
+    m_static = float(plant.pp[chain.P_MS])
+    opt_plant = plant
+    if keep_stuck and int(plant.pp[chain.P_FRICTION]) == 2 and stick_at_start:
+        hold_limit = m_static * (1.0 - HOLD_MARGIN)
+        pp = plant.pp.copy()
+        pp[chain.P_MS] = 1e300
+        opt_plant = replace(plant, pp=pp)
+    if penalty is None:
+        penalty = 1.0
     tg = _Tangent(plant.n_links, lagged)
-    stp = _Stepper(plant, dt_s, n_ctrl)
+    stp = _Stepper(opt_plant, dt_s, n_ctrl)
 
     t_grid = np.arange(n * n_ctrl + 1) * float(dt_s)
     in_win = t_grid >= float(window_s) - 1e-9
     win = in_win[1:].reshape(n, n_ctrl)
 
-    def evaluate(uu):
-        rp = replay(plant, x0, uu, dt_s, period_s, stick_at_start, stp)
+    def evaluate(uu, pl=opt_plant, st=stp):
+        rp = replay(pl, x0, uu, dt_s, period_s, stick_at_start, st)
         err = rp.joint_ned_m[:, 1:3] - ref[1:3]
         rms, mx = _metrics(err[in_win])
-        return rp, err, rms, mx
+        v = 0.0
+        if hold_limit is not None:
+            v = float(np.mean(np.maximum(np.linalg.norm(rp.hold_ned_Nm, axis=-1)
+                                         - hold_limit, 0.0)))
+        return rp, err, rms, mx, v
 
-    def cost(rms, mx):
-        return rms**2 if variant == "rms" else mx
+    def merit(rms, mx, v):
+        return (rms**2 if variant == "rms" else mx) + penalty * v
 
-    rp, err, rms, mx = evaluate(u)
-    j_cur = cost(rms, mx)
+    rp, err, rms, mx, viol = evaluate(u)
+    phi = merit(rms, mx, viol)
     history: list[dict] = []
     pred_rms, pred_mx = rms, mx
     converged = False
@@ -682,18 +724,23 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
                    rp.stuck)
         act = rp.x[:n, plant.layout.u_act] if lagged else None
 
-        def solve(tr, lin=lin, act=act, u=u, j_cur=j_cur):
-            du, e_pred = _solve_step(lin, tg.size, u, act, tr, variant, smoothing,
-                                     rate_bound, max(j_cur, 1e-12), hold_limit)
-            return du, _metrics(e_pred)
+        def solve(tr, lin=lin, act=act, u=u, phi=phi):
+            du, e_pred, v = _solve_step(lin, tg.size, u, act, tr, variant, smoothing,
+                                        rate_bound, max(phi, 1e-12), hold_limit, penalty,
+                                        (umin, umax))
+            return du, _metrics(e_pred), v
 
         # the linear model's optimum about the current trajectory: the convergence test
-        du_f, (f_rms, f_mx) = solve(full)
+        du_f, (f_rms, f_mx), f_v = solve(full)
         pred_rms, pred_mx = f_rms, f_mx
         m_cur, m_free = (rms, f_rms) if variant == "rms" else (mx, f_mx)
         rec = {"iteration": it, "replay_rms_m": rms, "replay_max_m": mx,
-               "predicted_rms_m": f_rms, "predicted_max_m": f_mx, "trust_deg": trust}
-        if abs(m_cur - m_free) <= tol * m_cur:
+               "hold_violation_Nm": viol, "predicted_rms_m": f_rms, "predicted_max_m": f_mx,
+               "trust_deg": trust}
+        # feasible: no breakaway in the real plant (every holding moment below M_s)
+        feasible = hold_limit is None or float(np.linalg.norm(rp.hold_ned_Nm, axis=-1).max()
+                                               ) < m_static
+        if feasible and abs(m_cur - m_free) <= tol * m_cur:
             converged = True
             rec["accepted"] = True
             history.append(rec)
@@ -702,23 +749,24 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
         accepted = False
         while trust > 1e-4:
             if float(np.abs(du_f).max()) <= trust:
-                du, (p_rms, p_mx) = du_f, (f_rms, f_mx)
+                du, (p_rms, p_mx), p_v = du_f, (f_rms, f_mx), f_v
             else:
-                du, (p_rms, p_mx) = solve(trust)
-            j_pred = cost(p_rms, p_mx)
+                du, (p_rms, p_mx), p_v = solve(trust)
+            phi_pred = merit(p_rms, p_mx, p_v)
             u_new = np.clip(u + du, umin, umax)
             replays += 1
             try:
-                rp_n, err_n, rms_n, mx_n = evaluate(u_new)
-                j_new = cost(rms_n, mx_n)
+                cand = evaluate(u_new)
+                phi_new = merit(*cand[2:])
             except DivergenceError:
-                j_new = math.inf
-            red_pred = j_cur - j_pred
-            ratio = (j_cur - j_new) / red_pred if red_pred > 0.0 else -math.inf
+                phi_new = math.inf
+            red_pred = phi - phi_pred
+            ratio = (phi - phi_new) / red_pred if red_pred > 0.0 else -math.inf
             cut = float(np.abs(du).max()) >= 0.999 * trust
-            if j_new < j_cur and ratio > 0.1:
+            if phi_new < phi and ratio > 0.1:
                 accepted = True
-                u, rp, err, rms, mx, j_cur = u_new, rp_n, err_n, rms_n, mx_n, j_new
+                u, phi = u_new, phi_new
+                rp, err, rms, mx, viol = cand
                 if ratio > 0.75 and cut:
                     trust = min(2.0 * trust, full)
                 elif ratio < 0.25:
@@ -729,12 +777,18 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
         history.append(rec)
         if not accepted:
             break
-    rates = None if rp.demanded_rate_deg_s is None else float(
-        np.abs(rp.demanded_rate_deg_s).max())
+    # the result in the real plant (identical to the optimised one if the joint stayed stuck)
+    rp_true = replay(plant, x0, u, dt_s, period_s, stick_at_start)
+    err = rp_true.joint_ned_m[:, 1:3] - ref[1:3]
+    rms, mx = _metrics(err[in_win])
+    rates = None if rp_true.demanded_rate_deg_s is None else float(
+        np.abs(rp_true.demanded_rate_deg_s).max())
     bound = bool(rates is not None and rates > rate_max * (1.0 + 1e-9))
+    hold_max = float(np.linalg.norm(rp_true.hold_ned_Nm, axis=-1)[rp_true.stuck].max()) \
+        if rp_true.stuck.any() else 0.0
     return BoundResult(variant, u, t_grid, err, pred_rms, pred_mx, rms, mx, it,
                        time.perf_counter() - t_start, converged, float(window_s), rates, bound,
-                       rp.slip_fraction, history)
+                       rp_true.slip_fraction, hold_max, replays, history)
 
 
 __all__ = ["clairvoyant_bound", "BoundResult", "replay", "Replay", "VARIANTS"]
