@@ -29,6 +29,7 @@ _COMMANDS: dict[str, tuple[str, ...]] = {
     "hose_study_cmd": ("hose-study",),
     "robustness_cmd": ("robustness",),
     "estimation_cmd": ("estimation-study",),
+    "bound_cmd": ("bound",),
 }
 
 
