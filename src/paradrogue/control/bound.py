@@ -64,6 +64,7 @@ VARIANTS = ("rms", "minimax")
 N_POLYGON = 16  # sides of the polygon norm of the minimax variant
 RATE_MARGIN = 0.02  # the rate constraint holds 2 % below the limit (linearisation error)
 HOLD_MARGIN = 0.03  # the holding moment is kept 3 % below the breakaway moment M_s
+_VERBOSE = False
 
 
 # ---------------------------------------------------------------- quaternion helpers
@@ -532,14 +533,20 @@ def _solve_step(lin: _Lin, ns: int, u: np.ndarray, act_u: np.ndarray | None,
     q = np.concatenate([q, np.ones(n_s), np.full(n_soc, penalty / n_steps)])
     Aall = sp.vstack(blocks).tocsc()
     ball = np.concatenate(bvec)
-    st = clarabel.DefaultSettings()
-    st.verbose = False
-    st.max_iter = 200
-    solver = clarabel.DefaultSolver(sp.triu(P / scale).tocsc(), q / scale, Aall, ball, cones,
-                                    st)
-    sol = solver.solve()
-    status = str(sol.status)
-    if "Solved" not in status:
+    Pu = sp.triu(P / scale).tocsc()
+    for attempt in range(2):  # a numerical failure: once more, more regularised and looser
+        st = clarabel.DefaultSettings()
+        st.verbose = _VERBOSE
+        st.max_iter = 200
+        if attempt:
+            st.static_regularization_constant = 1e-6
+            st.tol_gap_rel = st.tol_gap_abs = 1e-6
+            st.tol_feas = 1e-7
+        sol = clarabel.DefaultSolver(Pu, q / scale, Aall, ball, cones, st).solve()
+        status = str(sol.status)
+        if "Solved" in status:
+            break
+    else:
         raise RuntimeError(f"clarabel: {status}")
     z = np.asarray(sol.x)
     du = z[n * ns:nzx].reshape(n, 4)
@@ -731,7 +738,11 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
             return du, _metrics(e_pred), v
 
         # the linear model's optimum about the current trajectory: the convergence test
-        du_f, (f_rms, f_mx), f_v = solve(full)
+        try:
+            du_f, (f_rms, f_mx), f_v = solve(full)
+        except RuntimeError as exc:  # no free step this time: trust-region steps only
+            history.append({"iteration": it, "note": str(exc)})
+            du_f, (f_rms, f_mx), f_v = np.full((n, 4), np.inf), (math.nan, math.nan), 0.0
         pred_rms, pred_mx = f_rms, f_mx
         m_cur, m_free = (rms, f_rms) if variant == "rms" else (mx, f_mx)
         rec = {"iteration": it, "replay_rms_m": rms, "replay_max_m": mx,
@@ -751,7 +762,11 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
             if float(np.abs(du_f).max()) <= trust:
                 du, (p_rms, p_mx), p_v = du_f, (f_rms, f_mx), f_v
             else:
-                du, (p_rms, p_mx), p_v = solve(trust)
+                try:
+                    du, (p_rms, p_mx), p_v = solve(trust)
+                except RuntimeError:
+                    trust *= 0.25
+                    continue
             phi_pred = merit(p_rms, p_mx, p_v)
             u_new = np.clip(u + du, umin, umax)
             replays += 1

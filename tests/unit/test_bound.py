@@ -1,0 +1,116 @@
+"""The clairvoyant bound (control.bound, studies.bound, `paradrogue bound`): input errors,
+result shapes, and that the returned commands respect the travel and (lagged actuators) keep
+the rate limit inactive."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from paradrogue.aero.struts import U_MAX_DEG, U_MIN_DEG
+from paradrogue.control import bound
+from paradrogue.errors import InputError
+from paradrogue.scenarios.run import prepare, resolve_scenario
+
+
+@pytest.fixture(scope="module")
+def worst():
+    return prepare(resolve_scenario("worst-case"), 1, control=False)
+
+
+def _call(prep, **kw):
+    args = dict(duration_s=2.0, dt_s=0.025, period_s=0.1, u_init_deg=prep.u_trim_deg,
+                window_s=1.0)
+    args.update(kw)
+    return bound.clairvoyant_bound(prep.plant, prep.x0, prep.reference_ned_m,
+                                   args.pop("duration_s"), args.pop("dt_s"),
+                                   args.pop("period_s"), args.pop("u_init_deg"), **args)
+
+
+@pytest.mark.parametrize("kw, field", [
+    ({"variant": "l1"}, "variant"),
+    ({"duration_s": 2.05}, "duration_s"),
+    ({"period_s": 0.11}, "period_s"),
+    ({"window_s": 2.0}, "window_s"),
+    ({"u_init_deg": np.zeros((3, 4))}, "u_init_deg"),
+    ({"max_iterations": 0}, "max_iterations"),
+    ({"tol": 0.0}, "tol"),
+    ({"smoothing": -1.0}, "smoothing"),
+])
+def test_bad_inputs_name_the_field(worst, kw, field):
+    with pytest.raises(InputError) as ei:
+        _call(worst, **kw)
+    assert ei.value.field == field
+
+
+def test_bad_reference_and_state(worst):
+    with pytest.raises(InputError, match="reference_ned_m"):
+        bound.clairvoyant_bound(worst.plant, worst.x0, [0.0, 1.0], 2.0, 0.025, 0.1,
+                                worst.u_trim_deg, window_s=1.0)
+    with pytest.raises(InputError, match="x0"):
+        bound.clairvoyant_bound(worst.plant, worst.x0[:-1], worst.reference_ned_m, 2.0, 0.025,
+                                0.1, worst.u_trim_deg, window_s=1.0)
+
+
+def test_shape_travel_and_summary(worst):
+    """A short run (2 s, window from 1 s): one command per period, inside the travel, the
+    replayed error has one sample per step; the summary is JSON-ready."""
+    r = _call(worst, window_s=1.0, max_iterations=3)
+    assert r.u_cmd_deg.shape == (20, 4)
+    assert np.all(r.u_cmd_deg >= U_MIN_DEG - 1e-12) and np.all(r.u_cmd_deg <= U_MAX_DEG + 1e-12)
+    assert r.t_s.shape == (81,) and r.error_en_m.shape == (81, 2)
+    assert 1 <= r.iterations <= 3 and r.solve_time_s > 0.0
+    s = r.summary()
+    for k in ("predicted_rms_error_after_5s_m", "replay_rms_error_after_5s_m", "iterations",
+              "solve_time_s", "converged"):
+        assert k in s
+    # the optimiser only accepts improvements: better than holding the trim
+    rp = bound.replay(worst.plant, worst.x0, np.tile(worst.u_trim_deg, (20, 1)), 0.025, 0.1)
+    e0 = rp.joint_ned_m[:, 1:3] - worst.reference_ned_m[1:3]
+    rms0 = np.sqrt(np.mean(np.sum(e0[rp.t_s >= 1.0 - 1e-9] ** 2, axis=1)))
+    assert r.replay_rms_error_after_5s_m < rms0
+    # the joint stays stuck: holding moment below the breakaway moment M_s
+    assert r.joint_slip_fraction == 0.0
+    assert r.max_holding_moment_Nm < 100.3
+
+
+def test_lagged_actuators_rate_inactive():
+    """bandwidth-50 (3 Hz lag, 50 deg/s): the demanded rate |u_cmd - u_act| / tau of the
+    replayed commands stays below the rate limit, so the limit never acts."""
+    sc = resolve_scenario("bandwidth-50")
+    prep = prepare(sc, 1, control=False)
+    r = bound.clairvoyant_bound(prep.plant, prep.x0, prep.reference_ned_m, 3.0, 0.025, 0.1,
+                                prep.u_trim_deg, window_s=1.0, max_iterations=3)
+    assert r.max_demanded_rate_deg_s is not None
+    assert r.max_demanded_rate_deg_s <= 50.0
+    assert not r.rate_limit_bound
+    assert np.all(r.u_cmd_deg >= U_MIN_DEG) and np.all(r.u_cmd_deg <= U_MAX_DEG)
+
+
+def test_tangent_round_trip(worst):
+    """x (+) d (-) x = d for the minimal coordinates (rotations, rates, actuators)."""
+    x = worst.x0
+    for lagged in (False, True):
+        tg = bound._Tangent(1, lagged)
+        rng = np.random.default_rng(3)
+        d = 1e-3 * rng.standard_normal((5, tg.size))
+        back = tg.difference(x, tg.retract(x, d))
+        np.testing.assert_allclose(back, d, atol=1e-12)
+
+
+def test_study_rejects_unknown_variant():
+    from paradrogue.studies.bound import bound_for_scenario
+
+    with pytest.raises(InputError, match="variant"):
+        bound_for_scenario(resolve_scenario("worst-case"), 1, variant="l1")
+
+
+def test_cli_unknown_scenario_one_line():
+    cmd = [sys.executable, "-c", "from paradrogue.cli import main; main()", "bound",
+           "no-such-scenario"]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2
+    assert p.stderr.strip().count("\n") == 0 and "error" in p.stderr
