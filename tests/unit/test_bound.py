@@ -114,3 +114,20 @@ def test_cli_unknown_scenario_one_line():
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert p.returncode == 2
     assert p.stderr.strip().count("\n") == 0 and "error" in p.stderr
+
+
+@pytest.mark.slow
+def test_cli_json_keys():
+    """`paradrogue bound worst-case --seed 1 --json` (about 40 s): the documented keys."""
+    import json
+
+    cmd = [sys.executable, "-c", "from paradrogue.cli import main; main()", "bound",
+           "worst-case", "--seed", "1", "--json"]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    for k in ("rms_error_after_5s_m", "max_error_after_5s_m", "replay_rms_error_after_5s_m",
+              "predicted_rms_error_after_5s_m", "iterations", "solve_time_s", "converged"):
+        assert k in d
+    assert d["rms_error_after_5s_m"] == d["variants"]["rms"]["replay_rms_error_after_5s_m"]
+    assert d["max_error_after_5s_m"] == d["variants"]["minimax"]["replay_max_error_after_5s_m"]
