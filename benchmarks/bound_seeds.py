@@ -37,7 +37,7 @@ def main() -> None:
     args = ap.parse_args()
     rows = []
     hdr = (f"{'scenario':<14}{'seed':>5} | {'QP rms pred':>11} {'replay':>8} {'max':>7} | "
-           f"{'LP max pred':>11} {'replay':>8} | {'it':>5} {'time s':>7} conv | "
+           f"{'LP max pred':>11} {'replay':>8} | {'it':>5} {'time s':>11} conv | "
            f"{'LQR rms':>8} {'LQR max':>8}")
     print(hdr)
     print("-" * len(hdr))
@@ -56,7 +56,8 @@ def main() -> None:
                   f"{r['replay_max_error_after_5s_m']:>7.4f} | "
                   f"{m['predicted_max_error_after_5s_m']:>11.4f} "
                   f"{m['replay_max_error_after_5s_m']:>8.4f} | "
-                  f"{r['iterations']:>2}+{m['iterations']:<2} {s['solve_time_s']:>7.1f} "
+                  f"{r['iterations']:>2}+{m['iterations']:<2} "
+                  f"{r['solve_time_s']:>5.1f}+{m['solve_time_s']:<5.1f} "
                   f"{'yes ' if s['converged'] else 'NO  '} | {lqr_rms:>8.4f} {lqr_max:>8.4f}",
                   flush=True)
             s.pop("variants")
