@@ -216,3 +216,24 @@ def test_full_run_seed1(lqr_seed1):
     lqr_rms, _ = _window_metrics(lqr_seed1.t_s, e_lqr, 5.0, 20.0)
     assert s["rms_error_after_5s_m"] <= (1 + TOL) * lqr_rms
     assert s["max_error_after_5s_m"] <= (1 + TOL) * lqr["max_error_after_5s_m"]
+
+
+def test_jacobian_at_the_travel_limits():
+    """Commands and actuator states on the travel limits (where the kernel clips): the
+    finite differences stay inside the travel, so the lag's rows of B and A are the first-order
+    lag's exact discrete gains 1 - exp(-T/tau) and exp(-T/tau) (up to RK4's error)."""
+    sc = resolve_scenario("bandwidth-10")
+    p = prepare(sc, 1, control=False)
+    tau = float(p.plant.ap[0])
+    u = np.tile([23.0, 50.03, 23.0, 50.03], (3, 1))
+    x0 = p.x0.copy()
+    # two actuators on the limits too, two 1-1.5 deg inside (below the rate limit's reach)
+    x0[p.plant.layout.u_act] = [23.0, 50.03, 24.5, 49.0]
+    stp = bound._Stepper(p.plant, 0.025, 4)
+    rp = bound.replay(p.plant, x0, u, 0.025, 0.1, True, stp)
+    tg = bound._Tangent(1, True)
+    A, B, *_ = bound._linearise(stp, tg, rp, u, 0.1, (23.0, 50.03))
+    g = np.exp(-0.1 / tau)
+    for k in range(3):
+        np.testing.assert_allclose(np.diag(B[k, tg.u_act, :]), 1.0 - g, atol=1e-6)
+        np.testing.assert_allclose(np.diag(A[k, tg.u_act, tg.u_act]), g, atol=1e-6)

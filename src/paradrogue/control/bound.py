@@ -278,12 +278,17 @@ def _steps_per_period(dt_s: float, period_s: float) -> int:
 
 
 # ---------------------------------------------------------------- linearisation
-def _linearise(stp: _Stepper, tg: _Tangent, rp: Replay, u: np.ndarray, period_s: float):
+def _linearise(stp: _Stepper, tg: _Tangent, rp: Replay, u: np.ndarray, period_s: float,
+               travel: tuple[float, float]):
     """Per period k: A (n, ns, ns), B (n, ns, 4), output Jacobians of the joint east/down at
-    steps 1..n_ctrl: C (n, n_ctrl, 2, ns), D (n, n_ctrl, 2, 4); central differences."""
+    steps 1..n_ctrl: C (n, n_ctrl, 2, ns), D (n, n_ctrl, 2, 4), and of the joint moment at
+    steps 0..n_ctrl-1: Hx (n, n_ctrl, 3, ns), Hu (n, n_ctrl, 3, 4). Central differences; a
+    command or actuator state at a travel limit is perturbed inside the travel only (the
+    kernel clips there), i.e. one-sided."""
     n = u.shape[0]
     ns = tg.size
     m = stp.n
+    lo, hi = travel
     h_x = tg.steps()
     h_u = 1e-5
     A = np.zeros((n, ns, ns))
@@ -292,13 +297,19 @@ def _linearise(stp: _Stepper, tg: _Tangent, rp: Replay, u: np.ndarray, period_s:
     D = np.zeros((n, m, 2, 4))
     Hx = np.zeros((n, m, 3, ns))
     Hu = np.zeros((n, m, 3, 4))
-    eye = np.diag(h_x)
     for k in range(n):
         xk = rp.x[k]
         t0 = k * period_s
         st = bool(rp.stick[k])
-        xp = tg.retract(xk, eye)
-        xm = tg.retract(xk, -eye)
+        hp = h_x.copy()
+        hm = h_x.copy()
+        if tg.lagged:
+            a = xk[-4:]
+            hp[tg.u_act] = np.minimum(h_x[tg.u_act], np.maximum(hi - a, 0.0))
+            hm[tg.u_act] = np.minimum(h_x[tg.u_act], np.maximum(a - lo, 0.0))
+        xp = tg.retract(xk, np.diag(hp))
+        xm = tg.retract(xk, -np.diag(hm))
+        den = hp + hm
         ends = np.zeros((2 * ns, xk.size))
         outs = np.zeros((2 * ns, m, 2))
         hs = np.zeros((2 * ns, m, 3))
@@ -312,24 +323,27 @@ def _linearise(stp: _Stepper, tg: _Tangent, rp: Replay, u: np.ndarray, period_s:
         xe = rp.x[k + 1]
         dp = tg.difference(xe, ends[:ns])
         dm = tg.difference(xe, ends[ns:])
-        A[k] = ((dp - dm) / (2.0 * h_x[:, None])).T
-        C[k] = np.moveaxis((outs[:ns] - outs[ns:]) / (2.0 * h_x[:, None, None]), 0, -1)
-        Hx[k] = np.moveaxis((hs[:ns] - hs[ns:]) / (2.0 * h_x[:, None, None]), 0, -1)
+        A[k] = ((dp - dm) / den[:, None]).T
+        C[k] = np.moveaxis((outs[:ns] - outs[ns:]) / den[:, None, None], 0, -1)
+        Hx[k] = np.moveaxis((hs[:ns] - hs[ns:]) / den[:, None, None], 0, -1)
         endu = np.zeros((8, xk.size))
         outu = np.zeros((8, m, 2))
         hu = np.zeros((8, m, 3))
+        du_p = np.minimum(h_u, np.maximum(hi - u[k], 0.0))
+        du_m = np.minimum(h_u, np.maximum(u[k] - lo, 0.0))
         for j in range(4):
-            for s_, sg in ((0, 1.0), (4, -1.0)):
+            for s_, dlt in ((0, du_p[j]), (4, -du_m[j])):
                 uu = u[k].copy()
-                uu[j] += sg * h_u
+                uu[j] += dlt
                 endu[s_ + j], r, _ = stp.step(xk, t0, st, uu)
                 outu[s_ + j] = r[:, 1:3]
                 hu[s_ + j] = stp.holds()[0]
+        den_u = du_p + du_m
         dp = tg.difference(xe, endu[:4])
         dm = tg.difference(xe, endu[4:])
-        B[k] = ((dp - dm) / (2.0 * h_u)).T
-        D[k] = np.moveaxis((outu[:4] - outu[4:]) / (2.0 * h_u), 0, -1)
-        Hu[k] = np.moveaxis((hu[:4] - hu[4:]) / (2.0 * h_u), 0, -1)
+        B[k] = ((dp - dm) / den_u[:, None]).T
+        D[k] = np.moveaxis((outu[:4] - outu[4:]) / den_u[:, None, None], 0, -1)
+        Hu[k] = np.moveaxis((hu[:4] - hu[4:]) / den_u[:, None, None], 0, -1)
     return A, B, C, D, Hx, Hu
 
 
@@ -726,7 +740,7 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
     replays = 1
     while it < int(max_iterations):
         it += 1
-        A, B, C, D, Hx, Hu = _linearise(stp, tg, rp, u, period_s)
+        A, B, C, D, Hx, Hu = _linearise(stp, tg, rp, u, period_s, (umin, umax))
         lin = _Lin(A, B, C, D, err[1:].reshape(n, n_ctrl, 2), win, Hx, Hu, rp.hold_ned_Nm,
                    rp.stuck)
         act = rp.x[:n, plant.layout.u_act] if lagged else None
