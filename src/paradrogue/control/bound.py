@@ -38,9 +38,9 @@ agrees with the linear prediction within ``tol`` and that was not cut by the tru
 Joint mode: a one-period call ends with the breakaway test of its last step made with the old
 command; the continuous loop makes that test with the new command. So the next period starts
 stuck if the joint was stuck before that last test (:func:`replay`), which reproduces the
-continuous run exactly (tests/verification/test_bound.py); carrying ``RawRun.final_mode``
-instead gives a spurious slip direction after such a breakaway (0.04 m of difference in an
-uncontrolled worst-case run).
+continuous run exactly (tests/verification/test_bound_agreement.py); carrying
+``RawRun.final_mode`` instead gives a spurious slip direction after such a breakaway (0.04 m
+of difference in an uncontrolled worst-case run).
 """
 
 from __future__ import annotations
