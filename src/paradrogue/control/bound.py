@@ -64,7 +64,6 @@ VARIANTS = ("rms", "minimax")
 N_POLYGON = 16  # sides of the polygon norm of the minimax variant
 RATE_MARGIN = 0.02  # the rate constraint holds 2 % below the limit (linearisation error)
 HOLD_MARGIN = 0.03  # the holding moment is kept 3 % below the breakaway moment M_s
-_VERBOSE = False
 
 
 # ---------------------------------------------------------------- quaternion helpers
@@ -550,7 +549,7 @@ def _solve_step(lin: _Lin, ns: int, u: np.ndarray, act_u: np.ndarray | None,
     Pu = sp.triu(P / scale).tocsc()
     for attempt in range(2):  # a numerical failure: once more, more regularised and looser
         st = clarabel.DefaultSettings()
-        st.verbose = _VERBOSE
+        st.verbose = False
         st.max_iter = 200
         if attempt:
             st.static_regularization_constant = 1e-6
