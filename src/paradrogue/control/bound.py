@@ -38,9 +38,10 @@ agrees with the linear prediction within ``tol`` and that was not cut by the tru
 Joint mode: a one-period call ends with the breakaway test of its last step made with the old
 command; the continuous loop makes that test with the new command. So the next period starts
 stuck if the joint was stuck before that last test (:func:`replay`), which reproduces the
-continuous run exactly (tests/verification/test_bound_agreement.py); carrying
-``RawRun.final_mode`` instead gives a spurious slip direction after such a breakaway (0.04 m
-of difference in an uncontrolled worst-case run).
+continuous run exactly (tests/verification/test_bound_agreement.py). The kernel reports
+exactly that mode (``RawRun.final_mode``, docs/interfaces.md "Continuing a run"); the mode
+after the final test would give a spurious slip direction after such a breakaway (0.04 m of
+difference in an uncontrolled worst-case run).
 """
 
 from __future__ import annotations
@@ -159,7 +160,7 @@ class _Stepper:
     without its per-call set-up)."""
 
     def __init__(self, plant: PackedPlant, dt_s: float, n_ctrl: int) -> None:
-        from ..estimation.sensors import off_arrays
+        from ..dynamics.integrate import sensors_off_arrays
         from ..paper import U0_DEG
 
         self.plant = plant
@@ -181,7 +182,9 @@ class _Stepper:
         self.d_out = np.zeros((nrec, chain.D_SIZE))
         self.z_out = np.zeros((nrec, 8))
         self.status = np.zeros(4, dtype=np.int64)
-        s = off_arrays()
+        s = sensors_off_arrays()
+        # no controller inside the kernel: its limits are the plant's travel, no lead clip
+        self.c_lim = np.array([0.0, plant.ap[chain.A_UMIN], plant.ap[chain.A_UMAX]])
         self.sens = (s["ints"], s["gain"], s["position_m"], s["velocity_mps"], s["control"])
         self.y_hist = np.zeros((1, 4))
 
@@ -194,13 +197,13 @@ class _Stepper:
                         np.ascontiguousarray(u_deg, dtype=float), self.K, 0, 1, self.u_trim,
                         self.r_ref, 0.0, self.ke_max, 1, self.args, self.w, self.t_out,
                         self.x_out, self.uc_out, self.mode_out, self.d_out, self.status,
-                        *self.sens, self.y_hist, self.z_out)
+                        *self.sens, self.y_hist, self.z_out, self.c_lim)
         if self.status[0] != 0 or nr != self.n + 1:
             raise DivergenceError(f"open-loop replay diverged in the period from "
                                   f"t = {t0_s:.3f} s (status {int(self.status[0])})")
-        # stuck before the last step's breakaway test (made with the old command)
-        stick_next = (self.mode_out[nr - 2] == MODE_STICK) or (self.mode_out[nr - 1]
-                                                               == MODE_STICK)
+        # stuck before the last step's breakaway test (made with the old command): the
+        # kernel's final mode (docs/interfaces.md, "Continuing a run")
+        stick_next = int(self.status[3]) == MODE_STICK
         rj = self.d_out[1:nr, chain.D_RJ:chain.D_RJ + 3].copy()
         return xx, rj, bool(stick_next)
 
