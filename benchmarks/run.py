@@ -27,7 +27,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
+sys.path.append(str(HERE))  # appended: benchmarks/control.py must not shadow python-control
 
 import baseline  # noqa: E402
 import worst_case as wc  # noqa: E402

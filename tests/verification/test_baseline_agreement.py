@@ -9,7 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+# appended, not prepended: benchmarks/control.py must not shadow python-control
+sys.path.append(str(Path(__file__).resolve().parents[2] / "benchmarks"))
 
 import baseline  # noqa: E402
 import worst_case  # noqa: E402

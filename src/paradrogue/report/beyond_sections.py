@@ -260,7 +260,7 @@ def station_keeping_section(ctx: Context) -> Section:
     from .model import Table
 
     first = ctx.seed("station_keeping", 1)
-    seeds = tuple(range(first, first + (2 if ctx.quick else 6)))
+    seeds = tuple(range(first, first + (1 if ctx.quick else 6)))
     cases = ("worst-case", "bandwidth-50") if ctx.quick else tuple(sk.CASES)
     bound_cases = ("worst-case",) if ctx.quick else tuple(sk.CASES)
     scales = (0.25, 1.0) if ctx.quick else (0.1, 0.25, 0.5, 0.75, 1.0, 1.5)
@@ -268,7 +268,9 @@ def station_keeping_section(ctx: Context) -> Section:
     lag_factors = (0.5, 1.5) if ctx.quick else (0.5, 0.75, 1.0, 1.25, 1.5)
     rows = [sk.station_keeping_table(seeds, (c,), with_bound=c in bound_cases)[0]
             for c in cases]
-    sweep = sk.turbulence_scale_sweep(scales, seeds[:2] if ctx.quick else seeds,
+    # the bound at every scale on the first three seeds (the table's seeds at scale 1 are
+    # shared): about 2 min on 2 cores
+    sweep = sk.turbulence_scale_sweep(scales, seeds if ctx.quick else seeds[:3],
                                       with_bound=not ctx.quick)
     preview = sk.preview_study(seeds=seeds)
     lag = sk.lag_mismatch_sweep(lag_factors, lag_seeds)

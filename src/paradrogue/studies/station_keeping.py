@@ -116,22 +116,45 @@ def controller_runs(case: str, seeds: Sequence[int] = SEEDS,
     return out
 
 
-def bound_runs(case: str, seeds: Sequence[int] = SEEDS, turbulence_scale: float = 1.0,
-               progress: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
-    """The clairvoyant bound (both variants) of ``case`` per seed (studies.bound)."""
+def _bound_one(case: str, seed: int, turbulence_scale: float) -> dict[str, Any]:
     from .bound import bound_summary
 
     sc = case_scenario(case)
     if turbulence_scale != 1.0:
         sc = sc.with_changes({"turbulence": {"scale": float(turbulence_scale)}})
-    out = []
-    for s in seeds:
-        if progress is not None:
-            progress(f"{case} bound seed {s}")
-        b = bound_summary(sc, s)
-        b.pop("variants", None)
-        out.append(b)
-    return out
+    b = bound_summary(sc, int(seed))
+    b.pop("variants", None)
+    return b
+
+
+_BOUNDS: dict[tuple[str, int, float], dict[str, Any]] = {}
+
+
+def bound_runs(case: str, seeds: Sequence[int] = SEEDS, turbulence_scale: float = 1.0,
+               progress: Callable[[str], None] | None = None, workers: int | None = None
+               ) -> list[dict[str, Any]]:
+    """The clairvoyant bound (both variants) of ``case`` per seed (studies.bound), computed
+    in ``workers`` processes (default: one per CPU, at most one per seed) and kept for the
+    rest of this process (the report's sections share them)."""
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    todo = [s for s in seeds if (case, int(s), float(turbulence_scale)) not in _BOUNDS]
+    if progress is not None and todo:
+        progress(f"{case} bound, seeds {', '.join(str(s) for s in todo)}")
+    n_w = min(len(todo), workers or os.cpu_count() or 1)
+    if n_w > 1:
+        with ProcessPoolExecutor(n_w, mp_context=get_context("spawn")) as ex:
+            futs = {s: ex.submit(_bound_one, case, int(s), float(turbulence_scale))
+                    for s in todo}
+            for s, f in futs.items():
+                _BOUNDS[(case, int(s), float(turbulence_scale))] = f.result()
+    else:
+        for s in todo:
+            _BOUNDS[(case, int(s), float(turbulence_scale))] = _bound_one(
+                case, int(s), float(turbulence_scale))
+    return [_BOUNDS[(case, int(s), float(turbulence_scale))] for s in seeds]
 
 
 def summarise(runs: Sequence[dict[str, Any]]) -> dict[str, Any]:

@@ -1,0 +1,90 @@
+"""Station-keeping targets of issue 17, measured: ``python benchmarks/control.py``.
+
+For each case (worst case with ideal and 15 deg/s actuators, bandwidth-50/25/10) and seeds
+1-6 (``--seeds``): every design's medians of the per-seed RMS and max of |e| after 5 s, the
+clairvoyant bound's (``paradrogue.studies.bound``; ``--no-bound`` skips it, about 5-10 min on
+2 cores), each target, the best design's value and the verdict. A target above the bound is
+physically out of reach (printed so); one below it and missed is a controller's gap.
+``--json`` also prints everything. Exit status 0 always: the verdicts are results.
+"""
+
+from __future__ import annotations
+
+import os
+
+for _v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+# this file's directory is sys.path[0] when run as a script: drop it, so that this module
+# does not shadow python-control (`import control`) for the package
+sys_path0 = os.path.dirname(os.path.abspath(__file__))
+import sys  # noqa: E402
+
+if sys.path and os.path.abspath(sys.path[0] or ".") == sys_path0:
+    sys.path.pop(0)
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import time  # noqa: E402
+
+from paradrogue.studies import station_keeping as sk  # noqa: E402
+
+
+def _fmt(v: float | None) -> str:
+    return "-" if v is None else f"{v:.3f}"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=str, default="1,2,3,4,5,6")
+    ap.add_argument("--cases", type=str, default=",".join(sk.CASES))
+    ap.add_argument("--no-bound", action="store_true", help="skip the clairvoyant bound")
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args(argv)
+    try:
+        seeds = tuple(int(s) for s in a.seeds.split(",") if s.strip())
+    except ValueError:
+        ap.error(f"--seeds {a.seeds!r}: comma-separated integers")
+    cases = tuple(c for c in a.cases.split(",") if c.strip())
+    for c in cases:
+        if c not in sk.CASES:
+            ap.error(f"--cases: {c!r} is not one of {', '.join(sk.CASES)}")
+    t0 = time.perf_counter()
+    rows = sk.station_keeping_table(seeds, cases, with_bound=not a.no_bound,
+                                    progress=lambda m: print(f"  ... {m}", file=sys.stderr))
+    wall = time.perf_counter() - t0
+    print(f"station keeping, seeds {','.join(map(str, seeds))}: medians of the per-seed "
+          "RMS / max of |e| after 5 s [m]")
+    head = ["case", "metric", "target", "bound", *sk.DESIGN_FAMILIES, "best", "ok"]
+    w = [14, 6, 7, 7] + [9] * len(sk.DESIGN_FAMILIES) + [8, 6]
+    print("  ".join(h.rjust(k) for h, k in zip(head, w, strict=True)))
+    for r in rows:
+        for metric, key, tgt in (("RMS", "median_rms_error_after_5s_m", r["target_rms_m"]),
+                                 ("max", "median_max_error_after_5s_m", r["target_max_m"])):
+            best = min(r["designs"][f][key] for f in sk.DESIGN_FAMILIES)
+            b = r["bound"][key] if r["bound"] else None
+            ok = "-" if tgt is None else ("yes" if best <= tgt else "MISSED")
+            cells = [r["case"], metric, _fmt(tgt), _fmt(b),
+                     *(_fmt(r["designs"][f][key]) for f in sk.DESIGN_FAMILIES), _fmt(best), ok]
+            print("  ".join(c.rjust(k) for c, k in zip(cells, w, strict=True)))
+        print(f"{'':>14}  verdict: {r['verdict']}")
+    if not a.no_bound:
+        print("\ngap to the bound, RMS after 5 s per seed [m] (design minus bound):")
+        for r in rows:
+            for f in sk.DESIGN_FAMILIES:
+                g = r["gap_rms_m"][f]
+                print(f"  {r['case']:>14} {f:>10}: " + " ".join(f"{x:+.3f}" for x in g))
+        print("\nbound per seed (RMS replay / predicted, minimax max, converged, solve s):")
+        for r in rows:
+            print(f"  {r['case']:>14}: " + "; ".join(
+                f"{x['seed']}: {x['rms']:.4f}/{x['predicted_rms']:.4f}, {x['max']:.3f}, "
+                f"{'ok' if x['converged'] else 'NOT CONVERGED'}, {x['solve_time_s']:.0f}"
+                for x in r["bound"]["per_seed"]))
+    print(f"\n{wall:.0f} s")
+    if a.json:
+        print(json.dumps(rows, indent=1, default=float))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
