@@ -32,7 +32,7 @@ sys.path.append(str(HERE))  # appended: benchmarks/control.py must not shadow py
 import baseline  # noqa: E402
 import worst_case as wc  # noqa: E402
 
-from paradrogue.dynamics import chain  # noqa: E402
+from paradrogue.dynamics.records import DiagView  # noqa: E402
 
 AGREEMENT_TOL_M = 5e-3  # ball-joint position, 20 s: different integrators (README)
 
@@ -162,8 +162,8 @@ def main(argv: list[str] | None = None) -> int:
                                    case1.dt_s, u_init_deg=prep_py.u_deg)
 
     raw_py = _python_loop()
-    py_diff = float(np.abs(raw_py.diag[:, chain.D_RJ:chain.D_RJ + 3]
-                           - raw1.diag[:, chain.D_RJ:chain.D_RJ + 3]).max())
+    py_diff = float(np.abs(DiagView(raw_py.diag).joint_ned_m
+                           - DiagView(raw1.diag).joint_ned_m).max())
     tpy, _ = best_of(_python_loop, a.repeats)
     res["python_controller_s"] = {"best": tpy, "max_joint_diff_m": py_diff}
     rows.append((f"(1b) same law as a Python controller at 10 Hz, best of {a.repeats}",
@@ -178,7 +178,7 @@ def main(argv: list[str] | None = None) -> int:
 
     tb, tsb = best_of(_base, a.baseline_repeats)
     b = holder["b"]
-    r_proj = raw1.diag[:, chain.D_RJ:chain.D_RJ + 3]
+    r_proj = DiagView(raw1.diag).joint_ned_m
     diff = float(np.linalg.norm(r_proj - b.r_joint_ned_m, axis=1).max())
     same_modes = bool(np.array_equal(raw1.mode, b.mode))
     res["baseline"] = {"best_s": tb, "all_s": tsb, "n": a.baseline_repeats,

@@ -18,9 +18,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from paradrogue.dynamics import chain
 from paradrogue.dynamics.integrate import ControllerSpec, RawRun, run
 from paradrogue.dynamics.plant import PackedPlant
+from paradrogue.dynamics.records import DiagView
 from paradrogue.scenarios.run import prepare, resolve_scenario
 from paradrogue.scenarios.schema import Scenario, scenario_from_dict
 
@@ -81,5 +81,5 @@ def run_case(case: Case, record_every: int = 1) -> RawRun:
 
 def joint_error_m(raw: RawRun, case: Case) -> np.ndarray:
     """|ball joint - reference| [m] in the east-down plane at the recorded samples."""
-    r = raw.diag[:, chain.D_RJ:chain.D_RJ + 3]
+    r = DiagView(raw.diag).joint_ned_m
     return np.hypot(r[:, 1] - case.reference_ned_m[1], r[:, 2] - case.reference_ned_m[2])

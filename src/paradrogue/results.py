@@ -169,7 +169,7 @@ def _dcm(q: np.ndarray) -> np.ndarray:
 
 def from_raw_run(raw: Any, meta: dict[str, Any] | None = None) -> SimulationResult:
     """Channels of a :class:`paradrogue.dynamics.integrate.RawRun`."""
-    from .dynamics import chain
+    from .dynamics.records import DiagView
 
     plant = raw.plant
     lay = plant.layout
@@ -180,15 +180,16 @@ def from_raw_run(raw: Any, meta: dict[str, Any] | None = None) -> SimulationResu
     st = lay.unpack_state(raw.x)
     ql = st["link_quats"]
     qd = st["drogue_quat"]
-    d = raw.diag
+    d = DiagView(raw.diag)
     for k, a in enumerate("ned"):
-        res.add(f"joint_{a}_m", d[:, chain.D_RJ + k], "m",
+        res.add(f"joint_{a}_m", d.joint_ned_m[:, k], "m",
                 f"ball-joint (coupling) position, {ax[k]} (tanker NED)")
     for k, a in enumerate("ned"):
-        res.add(f"joint_v{a}_mps", d[:, chain.D_VJ + k], "m/s", f"ball-joint velocity, {ax[k]}")
+        res.add(f"joint_v{a}_mps", d.joint_velocity_ned_mps[:, k], "m/s",
+                f"ball-joint velocity, {ax[k]}")
     cd = _dcm(qd)
-    cg = plant.pp[chain.P_CG:chain.P_CG + 3]
-    r_cg = d[:, chain.D_RJ:chain.D_RJ + 3] + cd @ cg
+    cg = plant.param("drogue_cg_body_m")
+    r_cg = d.joint_ned_m + cd @ cg
     for k, a in enumerate("ned"):
         res.add(f"drogue_cg_{a}_m", r_cg[:, k], "m", f"drogue c.g. position, {ax[k]}")
     nodes = np.zeros((t.size, 3))
@@ -214,10 +215,10 @@ def from_raw_run(raw: Any, meta: dict[str, Any] | None = None) -> SimulationResu
         for k, a in enumerate("yz"):
             res.add(f"link{i + 1}_omega_{a}_rad_s", st["link_omega"][:, i, k], "rad/s",
                     f"link {i + 1} body rate about its {a} axis")
-    res.add("alpha_deg", np.degrees(d[:, chain.D_ALPHA]), "deg", "drogue angle of attack")
-    res.add("beta_deg", np.degrees(d[:, chain.D_BETA]), "deg",
+    res.add("alpha_deg", np.degrees(d.alpha_rad), "deg", "drogue angle of attack")
+    res.add("beta_deg", np.degrees(d.beta_rad), "deg",
             "drogue sideslip (positive: nose to starboard)")
-    res.add("qbar_Pa", d[:, chain.D_QBAR], "Pa", "dynamic pressure of the relative wind")
+    res.add("qbar_Pa", d.qbar_Pa, "Pa", "dynamic pressure of the relative wind")
     for k, a in enumerate("pqr"):
         res.add(f"drogue_{a}_rad_s", st["drogue_omega"][:, k], "rad/s",
                 f"drogue body rate {a} (relative to the tanker frame)")
@@ -226,25 +227,25 @@ def from_raw_run(raw: Any, meta: dict[str, Any] | None = None) -> SimulationResu
                 f"actuator {k + 1} strut separation angle (state)")
         res.add(f"u{k + 1}_cmd_deg", raw.u_cmd_deg[:, k], "deg", f"actuator {k + 1} command")
     for k, a in enumerate("xyz"):
-        res.add(f"aero_force_{a}_N", d[:, chain.D_AERO + k], "N",
+        res.add(f"aero_force_{a}_N", d.aero_force_body_N[:, k], "N",
                 f"drogue aerodynamic force, body {a}")
     for k, a in enumerate("xyz"):
-        res.add(f"aero_moment_{a}_Nm", d[:, chain.D_AERO + 3 + k], "N m",
+        res.add(f"aero_moment_{a}_Nm", d.aero_moment_body_Nm[:, k], "N m",
                 f"drogue aerodynamic moment about the ball joint, body {a}")
     for k, a in enumerate("ned"):
-        res.add(f"joint_force_{a}_N", d[:, chain.D_JOINT_F + k], "N",
+        res.add(f"joint_force_{a}_N", d.joint_force_ned_N[:, k], "N",
                 f"force of the hose on the drogue at the ball joint, {ax[k]}")
     for k, a in enumerate("ned"):
-        res.add(f"joint_moment_{a}_Nm", d[:, chain.D_JOINT_M + k], "N m",
+        res.add(f"joint_moment_{a}_Nm", d.joint_moment_ned_Nm[:, k], "N m",
                 f"moment of the hose on the drogue (holding or friction), {ax[k]}")
     for k, a in enumerate("ned"):
-        res.add(f"tanker_force_{a}_N", d[:, chain.D_TANKER_F + k], "N",
+        res.add(f"tanker_force_{a}_N", d.tanker_force_ned_N[:, k], "N",
                 f"force of the tanker on the hose at the refueling point, {ax[k]}")
-    res.add("hose_tension_N", d[:, chain.D_TENSION], "N",
+    res.add("hose_tension_N", d.hose_tension_N, "N",
             "hose tension at the tanker (magnitude of the tanker force)")
     res.add("friction_mode", np.asarray(raw.mode, dtype=float), "-",
             "ball joint: 0 stuck, 1 slipping (or free for viscous/frictionless)")
     for k, a in enumerate("ned"):
-        res.add(f"joint_rel_rate_{a}_rad_s", d[:, chain.D_WREL + k], "rad/s",
+        res.add(f"joint_rel_rate_{a}_rad_s", d.joint_rel_rate_ned_rad_s[:, k], "rad/s",
                 f"drogue rate relative to the last link, {ax[k]}")
     return res

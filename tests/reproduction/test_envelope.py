@@ -138,10 +138,10 @@ def test_sample_settled_by_simulation(label, joint):
     open loop from 0.5 m below the static state) lands on the static offsets within 2 mm
     (viscous joint: settings without rolling moment, agreement ~1e-9 m; stuck joint:
     lateral settings, the hose's path-dependent twist leaves < 1 mm)."""
-    from paradrogue.dynamics import chain
     from paradrogue.dynamics.friction import JointFriction
     from paradrogue.dynamics.integrate import run
     from paradrogue.dynamics.plant import PlantConfig, build_plant, initial_state
+    from paradrogue.dynamics.records import DiagView
 
     env = envelope(struts=2)
     p = {q.label: q for q in env.points}[label]
@@ -149,7 +149,7 @@ def test_sample_settled_by_simulation(label, joint):
     plant = build_plant(PlantConfig(n_links=1, joint=JointFriction(model=joint)))
     x0 = initial_state(plant, s.link_quat, s.drogue_quat, p.u_deg, 0.0, 0.5)
     r = run(plant, x0, 60.0, u_open_deg=np.array(p.u_deg), record_every=80)
-    off = r.diag[-1, chain.D_RJ:chain.D_RJ + 3] - env.natural_joint_ned_m
+    off = DiagView(r.diag[-1]).joint_ned_m - env.natural_joint_ned_m
     assert off[1] == pytest.approx(p.east_m, abs=2e-3)
     assert off[2] == pytest.approx(p.down_m, abs=2e-3)
     assert off[0] == pytest.approx(p.north_m, abs=2e-3)

@@ -15,7 +15,7 @@ sys.path.append(str(Path(__file__).resolve().parents[2] / "benchmarks"))
 import baseline  # noqa: E402
 import worst_case  # noqa: E402
 
-from paradrogue.dynamics import chain  # noqa: E402
+from paradrogue.dynamics.records import DiagView  # noqa: E402
 
 
 def test_baseline_matches_compiled_loop_over_2s():
@@ -32,7 +32,7 @@ def test_baseline_matches_compiled_loop_over_2s():
     np.testing.assert_allclose(raw.t_s, base.t_s, atol=1e-12)
     assert np.array_equal(raw.mode, base.mode)
     assert base.mode.min() == 0 and base.mode.max() == 1  # both stick and slip exercised
-    r = raw.diag[:, chain.D_RJ:chain.D_RJ + 3]
+    r = DiagView(raw.diag).joint_ned_m
     diff = np.linalg.norm(r - base.r_joint_ned_m, axis=1)
     assert diff.max() < 1e-3, diff.max()
     # the sampled commands agree too (0.005 deg measured; the gain is ~1e4 deg/m-scale)

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from paradrogue.dynamics import chain
 from paradrogue.dynamics.integrate import run
+from paradrogue.dynamics.records import DiagView
 from paradrogue.estimation.kalman import design_axis, run_filter
 from paradrogue.scenarios.run import prepare, resolve_scenario, run_scenario
 from paradrogue.scenarios.schema import scenario_from_dict
@@ -106,9 +106,9 @@ def test_kernel_filter_equals_python_reference(opts):
     ns = steps.size
     n_ctrl = int(round(sc.controller.period_s / sc.run.dt_s))
     for a in range(2):
-        y = raw.diag[steps, chain.D_RJ + 1 + a] + sa["position_m"][:ns, a]
+        y = DiagView(raw.diag[steps]).joint_ned_m[:, 1 + a] + sa["position_m"][:ns, a]
         if velm:
-            y = np.column_stack([y, raw.diag[steps, chain.D_VJ + 1 + a]
+            y = np.column_stack([y, DiagView(raw.diag[steps]).joint_velocity_ned_mps[:, 1 + a]
                                  + sa["velocity_mps"][:ns, a]])
         xh = run_filter(y, sa["gain"][a], Ts)
         for kc, st in enumerate(range(0, raw.t_s.size, n_ctrl)):
@@ -121,5 +121,5 @@ def test_kernel_filter_equals_python_reference(opts):
             assert abs(raw.z_ctrl[st, a] - pe) < 1e-12
             assert abs(raw.z_ctrl[st, 2 + a] - xh[j, 1]) < 1e-12
             if a == 0:  # the air-data error is added to alpha - alpha_ref
-                da = raw.diag[st, chain.D_ALPHA] - p.controller.alpha_ref_rad
+                da = DiagView(raw.diag[st]).alpha_rad - p.controller.alpha_ref_rad
                 assert abs(raw.z_ctrl[st, 4] - da - sa["control"][kc, 0]) < 1e-12

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from paradrogue.dynamics import chain
 from paradrogue.dynamics.integrate import run, state_derivative
 from paradrogue.dynamics.plant import PlantConfig, build_plant
+from paradrogue.dynamics.records import DiagView
 from paradrogue.dynamics.trim import natural_catenary
 from paradrogue.studies import finer_hose as fh
 
@@ -40,10 +40,10 @@ def test_chain_modes_converge_to_the_continuous_hanging_chain():
     for n in ns:
         plant = fh.vacuum_point_mass_plant(n)
         if ref is None:
-            pp = plant.pp
-            length = pp[chain.P_L] * n
-            ref = np.array(fh.hanging_chain_hz(length, pp[chain.P_ML] / pp[chain.P_L],
-                                               pp[chain.P_MD], pp[chain.P_G], 3))
+            pp = plant.param
+            length = pp("link_length_m") * n
+            ref = np.array(fh.hanging_chain_hz(length, pp("link_mass_kg") / pp("link_length_m"),
+                                               pp("drogue_mass_kg"), pp("gravity_mps2"), 3))
         ms = fh.modes_of(fh.linearise_stuck(plant, fh.hanging_rest_state(plant)))
         f = np.array([m.frequency_hz for m in ms if m.plane == "vertical"][:3])
         errs.append(np.abs(f / ref - 1.0))
@@ -69,7 +69,7 @@ def test_flight_linearisation_predicts_the_nonlinear_free_response(n_links):
 
     def joint(v):
         x = fh.state_at(plant, x0, v[:m].reshape(n_links, 2), v[m:].reshape(n_links, 2))
-        return state_derivative(plant, 0.0, x, u, "stick")[1][chain.D_RJ:chain.D_RJ + 3]
+        return DiagView(state_derivative(plant, 0.0, x, u, "stick")[1]).joint_ned_m
 
     h = 1e-6
     c = np.column_stack([(joint(h * e) - joint(-h * e)) / (2 * h) for e in np.eye(2 * m)])
@@ -78,7 +78,7 @@ def test_flight_linearisation_predicts_the_nonlinear_free_response(n_links):
     xs = fh.state_at(plant, x0, v0[:m].reshape(n_links, 2), v0[m:].reshape(n_links, 2))
     raw = run(plant, xs, 15.0, 0.025)
     assert raw.mode.max() == 0  # the joint never slipped
-    sim = raw.diag[:, chain.D_RJ:chain.D_RJ + 3] - joint(np.zeros(2 * m))
+    sim = DiagView(raw.diag).joint_ned_m - joint(np.zeros(2 * m))
     lin = np.array([c @ (expm(a * t) @ v0) for t in raw.t_s])
     for k in (1, 2):
         assert np.max(np.abs(sim[:, k] - lin[:, k])) < 5e-3 * np.max(np.abs(lin[:, k]))

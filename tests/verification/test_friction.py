@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from paradrogue.dynamics import chain
 from paradrogue.dynamics.friction import JointFriction
 from paradrogue.dynamics.integrate import run
 from paradrogue.dynamics.plant import PlantConfig, build_plant
+from paradrogue.dynamics.records import DiagView
 from paradrogue.frames import quat_from_euler
 from paradrogue.units import IN_M, LBF_N
 
@@ -27,10 +27,10 @@ def _bent_equilibrium(ratio):
     and the drogue bent on the joint so that its weight moment about the joint is
     ``ratio * M_s``: returns (plant, x0, expected holding moment [N m])."""
     plant = build_plant(PlantConfig(n_links=1, aero_model="none", hose_aero_on=False))
-    pp = plant.pp
-    md, cx, g = pp[chain.P_MD], pp[chain.P_CG], pp[chain.P_G]
-    L, ml = pp[chain.P_L], pp[chain.P_ML]
-    m_hold = ratio * pp[chain.P_MS]
+    pp = plant.param
+    md, cx, g = pp("drogue_mass_kg"), pp("drogue_cg_body_m")[0], pp("gravity_mps2")
+    L, ml = pp("link_length_m"), pp("link_mass_kg")
+    m_hold = ratio * pp("static_limit_Nm")
     s_psi = m_hold / (md * g * abs(cx))  # drogue axis angle psi from the upward vertical
     psi = math.asin(s_psi)
     phi = math.asin(md * cx * s_psi / (ml * L / 2 + md * L))  # link angle: c.g. under pin
@@ -47,7 +47,7 @@ def test_no_relative_motion_below_static_limit():
     raw = run(plant, x0, 5.0)
     assert np.all(raw.mode == 0)
     assert np.abs(raw.x[:, plant.layout.w_link]).max() < 1e-12
-    hm = np.linalg.norm(raw.diag[:, chain.D_JOINT_M:chain.D_JOINT_M + 3], axis=1)
+    hm = np.linalg.norm(DiagView(raw.diag).joint_moment_ned_Nm, axis=1)
     assert hm == pytest.approx(np.full(hm.size, m_hold), rel=1e-9)
 
 
@@ -58,10 +58,10 @@ def test_breakaway_above_static_limit_then_clean_restick():
     plant, x0, _ = _bent_equilibrium(1.3)
     raw = run(plant, x0, 10.0)
     assert raw.mode[0] == 1
-    hm = np.linalg.norm(raw.diag[:, chain.D_JOINT_M:chain.D_JOINT_M + 3], axis=1)
+    hm = np.linalg.norm(DiagView(raw.diag).joint_moment_ned_Nm, axis=1)
     slip = raw.mode == 1
-    assert hm[slip] == pytest.approx(np.full(slip.sum(), plant.pp[chain.P_MK]), rel=1e-12)
-    assert np.all(hm[~slip] <= plant.pp[chain.P_MS])
+    assert hm[slip] == pytest.approx(np.full(slip.sum(), plant.param("kinetic_Nm")), rel=1e-12)
+    assert np.all(hm[~slip] <= plant.param("static_limit_Nm"))
     assert np.count_nonzero(np.diff(raw.mode)) == 1  # the breakaway is at t = 0
     assert raw.mode[-1] == 0
 
@@ -77,8 +77,8 @@ def test_relative_rate_decays_at_kinetic_moment():
     p0 = 10.0
     raw = run(plant, plant.pack_state([q], q, [[0.0, 0.0]], [p0, 0.0, 0.0]), 0.5,
               stick_at_start=False)
-    i_xx = plant.pp[chain.P_JD]
-    m_k = plant.pp[chain.P_MK]
+    i_xx = plant.param("drogue_inertia_joint_body_kg_m2")[0, 0]
+    m_k = plant.param("kinetic_Nm")
     p = raw.x[:, plant.layout.omega_drogue][:, 0]
     slip = raw.mode == 1
     assert p[slip] == pytest.approx(p0 - m_k / i_xx * raw.t_s[slip], rel=1e-3)
@@ -100,7 +100,7 @@ def test_viscous_joint_decay_rate():
     raw = run(plant, plant.pack_state([q], q, [[0.0, 0.0]], [2.0, 0.0, 0.0]), 1.0,
               stick_at_start=False)
     p = raw.x[:, plant.layout.omega_drogue][:, 0]
-    expected = 2.0 * np.exp(-5.0 * raw.t_s / plant.pp[chain.P_JD])
+    expected = 2.0 * np.exp(-5.0 * raw.t_s / plant.param("drogue_inertia_joint_body_kg_m2")[0, 0])
     assert p == pytest.approx(expected, rel=5e-5)
 
 
@@ -119,5 +119,5 @@ def test_no_chatter_in_aero_run_with_offsets():
     sw = np.flatnonzero(np.diff(raw.mode))
     assert sw.size >= 3
     assert np.diff(sw).min() >= 3
-    hm = np.linalg.norm(raw.diag[:, chain.D_JOINT_M:chain.D_JOINT_M + 3], axis=1)
-    assert np.all(hm[raw.mode == 0] <= plant.pp[chain.P_MS] + 1e-9)
+    hm = np.linalg.norm(DiagView(raw.diag).joint_moment_ned_Nm, axis=1)
+    assert np.all(hm[raw.mode == 0] <= plant.param("static_limit_Nm") + 1e-9)

@@ -14,10 +14,10 @@ from paradrogue.control.hose_design import (
     full_state,
     linearise_hose,
 )
-from paradrogue.dynamics import chain
 from paradrogue.dynamics.friction import JointFriction
 from paradrogue.dynamics.integrate import ControllerSpec, run, state_derivative
 from paradrogue.dynamics.plant import PlantConfig, build_plant
+from paradrogue.dynamics.records import DiagView
 from paradrogue.errors import InputError
 from paradrogue.frames import quat_from_euler
 from paradrogue.paper import U0_DEG
@@ -42,13 +42,13 @@ def test_hanging_pendulum_eigenvalues():
                                     joint=JointFriction("stick-slip", preload_N=1e5)))
     q = quat_from_euler(0.0, math.pi / 2, 0.0)  # link x axis up: hanging
     m = linearise_hose(plant, plant.pack_state([q], q))
-    pp = plant.pp
-    L, ml, md, g = pp[chain.P_L], pp[chain.P_ML], pp[chain.P_MD], pp[chain.P_G]
-    c = abs(pp[chain.P_CG])
-    jd = pp[chain.P_JD:chain.P_JD + 9].reshape(3, 3)
+    pp = plant.param
+    L, ml, md, g = pp("link_length_m"), pp("link_mass_kg"), pp("drogue_mass_kg"), pp("gravity_mps2")
+    c = abs(pp("drogue_cg_body_m")[0])
+    jd = pp("drogue_inertia_joint_body_kg_m2")
     m_lcg = ml * L / 2 + md * (L + c)
     for i_d in (jd[1, 1], jd[2, 2]):
-        i_pin = pp[chain.P_JTR] + i_d + md * (L**2 + 2.0 * L * c)
+        i_pin = pp("link_transverse_inertia_kg_m2") + i_d + md * (L**2 + 2.0 * L * c)
         w = math.sqrt(m_lcg * g / i_pin)
         assert np.any(np.isclose(np.linalg.eigvals(m.A).imag, w, rtol=1e-6))
     assert np.allclose(np.linalg.eigvals(m.A).real, 0.0, atol=1e-8)
@@ -92,7 +92,7 @@ def test_linear_matches_nonlinear_response(catenary, case):
     x0 = full_state(plant, x_eq, xh0, u0 + du)
     raw = run(plant, x0, 6.0, 0.025, u_open_deg=u0 + du)
     assert raw.mode.max() == 0
-    e_nl = raw.diag[:, [chain.D_RJ + 1, chain.D_RJ + 2]] - m.joint_eq_ned_m[1:]
+    e_nl = DiagView(raw.diag).joint_ned_m[:, 1:3] - m.joint_eq_ned_m[1:]
     n = m.A.shape[0]
     M = np.zeros((n + 4, n + 4))
     M[:n, :n], M[:n, n:] = m.A, m.B
@@ -113,13 +113,13 @@ def test_integral_action_and_anti_windup_in_the_loop(catenary):
     u0 = np.full(4, U0_DEG)
     x0 = full_state(plant, x_eq, np.array([0.02, 0.0, 0.0, 0.0]), u0)  # joint ~0.6 m off
     _, dg = state_derivative(plant, 0.0, x_eq, u0, "stick")
-    r_ref = dg[chain.D_RJ:chain.D_RJ + 3]
+    r_ref = DiagView(dg).joint_ned_m
     for k_i, saturates in ((2.0, False), (200.0, True)):
         K = np.zeros((4, 10))
         K[1, 9] = k_i
         raw = run(plant, x0, 3.0, 0.025, controller=ControllerSpec(K, u0, r_ref, 0.1, 0.06))
         samples = np.arange(0, raw.t_s.size - 1, 4)
-        e_d = raw.diag[samples, chain.D_RJ + 2] - r_ref[2]
+        e_d = DiagView(raw.diag[samples]).joint_ned_m[:, 2] - r_ref[2]
         u2 = raw.u_cmd_deg[samples, 1]
         integral, expect, n_sat = 0.0, [], 0
         for e in e_d:

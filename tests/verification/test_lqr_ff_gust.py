@@ -14,7 +14,6 @@ from paradrogue.control.hose_design import (
     gust_estimate_gain,
     linearise_gust,
 )
-from paradrogue.dynamics import chain
 from paradrogue.dynamics.integrate import ControllerSpec, run
 from paradrogue.scenarios.run import prepare, resolve_scenario, simulate_prepared
 from paradrogue.studies.closed_loop import metrics
@@ -99,9 +98,7 @@ def test_bounded_without_the_plant_travel_clip(design, base, rate):
     Lagged only: without the controller's travel either, still bounded (max error after 5 s
     below 1 m)."""
     p = prepare(with_design(resolve_scenario(base), design, rate), 1)
-    ap = p.plant.ap.copy()
-    ap[chain.A_UMIN], ap[chain.A_UMAX] = -1e3, 1e3
-    wide = replace(p, plant=replace(p.plant, ap=ap))
+    wide = replace(p, plant=p.plant.with_params(u_min_deg=-1e3, u_max_deg=1e3))
     res_w, _ = simulate_prepared(wide)
     res_c, _ = simulate_prepared(p)
     u = np.column_stack([res_w[f"u{k + 1}_cmd_deg"] for k in range(4)])

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from paradrogue.dynamics import chain
 from paradrogue.dynamics.friction import JointFriction
 from paradrogue.dynamics.integrate import run
 from paradrogue.dynamics.plant import PlantConfig, build_plant
+from paradrogue.dynamics.records import DiagView
 from paradrogue.frames import quat_from_euler, quat_multiply
 
 
@@ -36,17 +36,17 @@ def test_compound_pendulum_stuck_joint(axis):
     Tolerance 1e-4 relative (amplitude correction theta^2/16 ~ 5e-6; dt = 0.005 s)."""
     plant = build_plant(PlantConfig(n_links=1, aero_model="none", hose_aero_on=False,
                                     joint=JointFriction("stick-slip", preload_N=1e5)))
-    pp = plant.pp
-    L, ml, md = pp[chain.P_L], pp[chain.P_ML], pp[chain.P_MD]
-    c = abs(pp[chain.P_CG])
-    jd = pp[chain.P_JD:chain.P_JD + 9].reshape(3, 3)
-    i_link = pp[chain.P_JTR]
+    pp = plant.param
+    L, ml, md = pp("link_length_m"), pp("link_mass_kg"), pp("drogue_mass_kg")
+    c = abs(pp("drogue_cg_body_m")[0])
+    jd = pp("drogue_inertia_joint_body_kg_m2")
+    i_link = pp("link_transverse_inertia_kg_m2")
     i_drogue_joint = jd[1, 1] if axis == "pitch" else jd[2, 2]
     i_pin = i_link + i_drogue_joint + md * (L**2 + 2.0 * L * c)
     m_l_cg = ml * L / 2 + md * (L + c)
-    t_closed = 2.0 * math.pi * math.sqrt(i_pin / (m_l_cg * pp[chain.P_G]))
+    t_closed = 2.0 * math.pi * math.sqrt(i_pin / (m_l_cg * pp("gravity_mps2")))
     raw = run(plant, _hanging(plant, math.radians(0.5), axis), 30.0, 0.005)
-    y = raw.diag[:, chain.D_RJ] if axis == "pitch" else raw.diag[:, chain.D_RJ + 1]
+    y = DiagView(raw.diag).joint_ned_m[:, 0 if axis == "pitch" else 1]
     assert raw.mode.max() == 0
     assert _period(raw.t_s, y) == pytest.approx(t_closed, rel=1e-4)
 
@@ -58,12 +58,12 @@ def test_double_pendulum_normal_modes_free_joint():
     is excited alone (eigenvector initial shape); tolerance 2e-4 relative."""
     plant = build_plant(PlantConfig(n_links=1, aero_model="none", hose_aero_on=False,
                                     joint=JointFriction("frictionless")))
-    pp = plant.pp
-    L, ml, md, g = pp[chain.P_L], pp[chain.P_ML], pp[chain.P_MD], pp[chain.P_G]
-    c = abs(pp[chain.P_CG])
-    jd_yy = pp[chain.P_JD + 4]
+    pp = plant.param
+    L, ml, md, g = pp("link_length_m"), pp("link_mass_kg"), pp("drogue_mass_kg"), pp("gravity_mps2")
+    c = abs(pp("drogue_cg_body_m")[0])
+    jd_yy = pp("drogue_inertia_joint_body_kg_m2")[1, 1]
     # angles th1 (link), th2 (drogue) from the downward vertical, small
-    m = np.array([[pp[chain.P_JTR] + md * L**2, md * L * c],
+    m = np.array([[pp("link_transverse_inertia_kg_m2") + md * L**2, md * L * c],
                   [md * L * c, jd_yy]])
     k = np.diag([(ml * L / 2 + md * L) * g, md * c * g])
     lam, vec = np.linalg.eig(np.linalg.solve(m, k))

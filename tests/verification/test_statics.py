@@ -20,6 +20,7 @@ from paradrogue.aero.linear import LinearAero
 from paradrogue.aero.table import TableAero
 from paradrogue.atmosphere import flight_condition
 from paradrogue.dynamics.hose_aero import HoseAeroCoefficients
+from paradrogue.dynamics.records import DiagView
 from paradrogue.dynamics.trim import natural_catenary, static_equilibrium
 from paradrogue.errors import InputError
 from paradrogue.frames import euler_from_quat, quat_to_dcm
@@ -261,7 +262,6 @@ def test_bad_actuator_angle():
 # ---------------------------------------------------------------------------------------
 def _settle(holes, n_links, joint, offset_down_m, duration_s):
     from paradrogue.aero.struts import hole_to_angle_deg
-    from paradrogue.dynamics import chain
     from paradrogue.dynamics.friction import JointFriction
     from paradrogue.dynamics.integrate import run
     from paradrogue.dynamics.plant import PlantConfig, build_plant, initial_state
@@ -272,7 +272,7 @@ def _settle(holes, n_links, joint, offset_down_m, duration_s):
     x0 = initial_state(plant, s.link_quat, s.drogue_quat, u, 0.0, offset_down_m)
     r = run(plant, x0, duration_s, u_open_deg=u, record_every=40)
     d = r.diag[-1]
-    return s, r, d[chain.D_RJ:chain.D_RJ + 3], d, chain
+    return s, r, DiagView(d).joint_ned_m, d
 
 
 @pytest.mark.parametrize("holes,n_links", [((9, 9, 9, 9), 1), ((9, 1, 9, 9), 1),
@@ -282,21 +282,21 @@ def test_simulation_with_viscous_joint_settles_to_static_state(holes, n_links):
     started 0.5 m below the static state settles onto it: ball joint within 1e-6 m, alpha
     within 1e-5 deg, tanker tension within 1e-3 N (what is left of the transient after 60 s is
     ~1e-9 m). Settings with no rolling moment: the viscous joint cannot hold roll."""
-    s, r, rj, d, chain = _settle(holes, n_links, "viscous", 0.5, 60.0)
-    assert np.linalg.norm(r.diag[0, chain.D_RJ:chain.D_RJ + 3] - s.joint_ned_m) > 0.3
+    s, r, rj, d = _settle(holes, n_links, "viscous", 0.5, 60.0)
+    assert np.linalg.norm(DiagView(r.diag[0]).joint_ned_m - s.joint_ned_m) > 0.3
     assert np.linalg.norm(rj - s.joint_ned_m) < 1e-6
-    assert math.degrees(d[chain.D_ALPHA]) == pytest.approx(s.alpha_deg, abs=1e-5)
-    assert d[chain.D_TENSION] == pytest.approx(s.tension_tanker_N, abs=1e-3)
+    assert math.degrees(DiagView(d).alpha_rad) == pytest.approx(s.alpha_deg, abs=1e-5)
+    assert DiagView(d).hose_tension_N == pytest.approx(s.tension_tanker_N, abs=1e-3)
 
 
 def test_static_state_is_an_equilibrium_of_the_stuck_simulation():
     """Started exactly at the static state of a lateral setting (rolling moment 10.5 N m, well
     below the 100 N m static friction limit), the stick-slip simulation stays there for 20 s
     (drift < 1e-6 m), stays stuck, and its holding moment equals the static joint moment."""
-    s, r, rj, d, chain = _settle((1, 9, 9, 9), 1, "stick-slip", 0.0, 20.0)
+    s, r, rj, d = _settle((1, 9, 9, 9), 1, "stick-slip", 0.0, 20.0)
     assert np.all(r.mode == 0)
     assert np.linalg.norm(rj - s.joint_ned_m) < 1e-6
-    assert np.allclose(d[chain.D_JOINT_M:chain.D_JOINT_M + 3], s.joint_moment_ned_Nm[-1],
+    assert np.allclose(DiagView(d).joint_moment_ned_Nm, s.joint_moment_ned_Nm[-1],
                        atol=1e-5)
     assert abs(s.roll_moment_carried_Nm) > 10.0
 
@@ -307,6 +307,6 @@ def test_stuck_simulation_settles_near_static_state_from_offset():
     relative to the last link (the static one), and the links' no-spin constraint leaves a
     path-dependent twist of the hose that the statics (zero twist) does not have (observed
     0.75 mm)."""
-    s, r, rj, d, chain = _settle((1, 1, 9, 9), 3, "stick-slip", 0.5, 60.0)
+    s, r, rj, d = _settle((1, 1, 9, 9), 3, "stick-slip", 0.5, 60.0)
     assert np.all(r.mode == 0)
     assert np.linalg.norm(rj - s.joint_ned_m) < 2e-3

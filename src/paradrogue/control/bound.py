@@ -48,17 +48,23 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
 
 from ..aero.struts import U_MAX_DEG, U_MIN_DEG
-from ..dynamics import chain
 from ..dynamics.chain import Work
 from ..dynamics.friction import MODE_SLIP, MODE_STICK
 from ..dynamics.integrate import run_kernel
 from ..dynamics.plant import PackedPlant
+from ..dynamics.records import (
+    DiagView,
+    make_controller_inputs,
+    make_run_records,
+    make_run_settings,
+    make_sensor_inputs,
+)
 from ..errors import DivergenceError, InputError, check_positive
 
 VARIANTS = ("rms", "minimax")
@@ -168,50 +174,44 @@ class _Stepper:
         self.n = int(n_ctrl)
         nx = plant.layout.size
         nrec = self.n + 2
-        self.args = plant.args
-        self.w = Work(plant.n_links).tuple()
+        self.arrays = plant.arrays
+        self.w = Work(plant.n_links).record
         self.K = np.zeros((4, 8))
         self.u_trim = np.full(4, U0_DEG)
         self.r_ref = np.zeros(3)
-        m_tot = plant.pp[chain.P_MD] + plant.pp[chain.P_ML] * plant.n_links
+        m_tot = plant.param("drogue_mass_kg") + plant.param("link_mass_kg") * plant.n_links
         self.ke_max = 0.5 * m_tot * max(plant.true_airspeed_mps, 30.0) ** 2
-        self.t_out = np.zeros(nrec)
-        self.x_out = np.zeros((nrec, nx))
-        self.uc_out = np.zeros((nrec, 4))
-        self.mode_out = np.zeros(nrec, dtype=np.int64)
-        self.d_out = np.zeros((nrec, chain.D_SIZE))
-        self.z_out = np.zeros((nrec, 8))
-        self.status = np.zeros(4, dtype=np.int64)
-        s = sensors_off_arrays()
+        self.out = make_run_records(nrec, nx)
+        self.x_out, self.mode_out, self.status = (self.out.x_out, self.out.mode_out,
+                                                  self.out.status)
+        self.d_out = DiagView(self.out.d_out)
         # no controller inside the kernel: its limits are the plant's travel, no lead clip
-        self.c_lim = np.array([0.0, plant.ap[chain.A_UMIN], plant.ap[chain.A_UMAX]])
-        self.sens = (s["ints"], s["gain"], s["position_m"], s["velocity_mps"], s["control"])
-        self.y_hist = np.zeros((1, 4))
+        self.c_lim = np.array([0.0, plant.param("u_min_deg"), plant.param("u_max_deg")])
+        self.sens = make_sensor_inputs(sensors_off_arrays())
 
     def step(self, x: np.ndarray, t0_s: float, stick: bool, u_deg: np.ndarray
              ) -> tuple[np.ndarray, np.ndarray, bool]:
         """(x at the period's end, joint NED at steps 1..n (n, 3), stuck at the next start)."""
         xx = np.array(x, dtype=float)
         mode0 = MODE_STICK if stick else MODE_SLIP
-        nr = run_kernel(xx, float(t0_s), self.dt, self.n, mode0,
-                        np.ascontiguousarray(u_deg, dtype=float), self.K, 0, 1, self.u_trim,
-                        self.r_ref, 0.0, self.ke_max, 1, self.args, self.w, self.t_out,
-                        self.x_out, self.uc_out, self.mode_out, self.d_out, self.status,
-                        *self.sens, self.y_hist, self.z_out, self.c_lim)
+        nr = run_kernel(xx, make_run_settings(t0_s, self.dt, self.n, mode0, self.ke_max, 1),
+                        make_controller_inputs(u_deg, self.K, 0, 1, self.u_trim, self.r_ref,
+                                               0.0, self.c_lim),
+                        self.sens, self.arrays, self.w, self.out)
         if self.status[0] != 0 or nr != self.n + 1:
             raise DivergenceError(f"open-loop replay diverged in the period from "
                                   f"t = {t0_s:.3f} s (status {int(self.status[0])})")
         # stuck before the last step's breakaway test (made with the old command): the
         # kernel's final mode (docs/interfaces.md, "Continuing a run")
         stick_next = int(self.status[3]) == MODE_STICK
-        rj = self.d_out[1:nr, chain.D_RJ:chain.D_RJ + 3].copy()
+        rj = self.d_out.joint_ned_m[1:nr].copy()
         return xx, rj, bool(stick_next)
 
     def holds(self) -> tuple[np.ndarray, np.ndarray]:
         """After :meth:`step`: the joint moment NED [N m] at steps 0..n-1 (n, 3) (the holding
         moment where stuck) and whether each step passed the breakaway test stuck (n,)."""
         m = self.n
-        return (self.d_out[:m, chain.D_JOINT_M:chain.D_JOINT_M + 3].copy(),
+        return (self.d_out.joint_moment_ned_Nm[:m].copy(),
                 self.mode_out[:m] == MODE_STICK)
 
 
@@ -249,7 +249,7 @@ def replay(plant: PackedPlant, x0: np.ndarray, u_cmd_deg: np.ndarray, dt_s: floa
     rj = np.zeros((n * n_ctrl + 1, 3))
     xs[0] = x0
     s = bool(stick_at_start)
-    tau = float(plant.ap[chain.A_TAU])
+    tau = plant.param("tau_s")
     rates = np.zeros((n * n_ctrl, 4)) if tau > 0.0 else None
     slips = 0
     hold = np.zeros((n, n_ctrl, 3))
@@ -259,7 +259,7 @@ def replay(plant: PackedPlant, x0: np.ndarray, u_cmd_deg: np.ndarray, dt_s: floa
         xe, r, s = stp.step(xs[k], k * period_s, s, u[k])
         hold[k], stuck[k] = stp.holds()
         if k == 0:
-            rj[0] = stp.d_out[0, chain.D_RJ:chain.D_RJ + 3]
+            rj[0] = stp.d_out.joint_ned_m[0]
         rj[1 + k * n_ctrl:1 + (k + 1) * n_ctrl] = r
         slips += int(np.sum(stp.mode_out[:n_ctrl] == MODE_SLIP))
         if rates is not None:
@@ -690,11 +690,11 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
         smoothing = 1e-9 if variant == "rms" else 1e-7
     if smoothing < 0.0:
         raise InputError("smoothing", smoothing, "must be >= 0")
-    umin = float(max(U_MIN_DEG, plant.ap[chain.A_UMIN]))
-    umax = float(min(U_MAX_DEG, plant.ap[chain.A_UMAX]))
+    umin = float(max(U_MIN_DEG, plant.param("u_min_deg")))
+    umax = float(min(U_MAX_DEG, plant.param("u_max_deg")))
     u = np.clip(u0, umin, umax)
-    tau = float(plant.ap[chain.A_TAU])
-    rate_max = float(plant.ap[chain.A_RATE])
+    tau = plant.param("tau_s")
+    rate_max = plant.param("rate_limit_deg_s")
     lagged = tau > 0.0
     rate_bound = tau * rate_max * (1.0 - RATE_MARGIN) if lagged and math.isfinite(
         rate_max) else None
@@ -702,13 +702,11 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
     # stuck (no breakaway: a smooth plant) and keep its holding moment below M_s; such a
     # sequence never breaks the joint away in the real plant, where it is then replayed
     hold_limit = None
-    m_static = float(plant.pp[chain.P_MS])
+    m_static = plant.param("static_limit_Nm")
     opt_plant = plant
-    if keep_stuck and int(plant.pp[chain.P_FRICTION]) == 2 and stick_at_start:
+    if keep_stuck and int(plant.param("friction_code")) == 2 and stick_at_start:
         hold_limit = m_static * (1.0 - HOLD_MARGIN)
-        pp = plant.pp.copy()
-        pp[chain.P_MS] = 1e300
-        opt_plant = replace(plant, pp=pp)
+        opt_plant = plant.with_params(static_limit_Nm=1e300)
     if penalty is None:
         penalty = 1.0
     tg = _Tangent(plant.n_links, lagged)

@@ -20,9 +20,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..dynamics import chain
 from ..dynamics.integrate import state_derivative
 from ..dynamics.plant import PackedPlant, build_plant
+from ..dynamics.records import DiagView
 from ..errors import check_positive
 
 
@@ -51,7 +51,7 @@ class GustInputModel:
 
 def _w_dot_alpha_beta(plant: PackedPlant, x: np.ndarray, u_deg: np.ndarray):
     xd, dg = state_derivative(plant, 0.0, x, u_deg, "stick")
-    return xd[plant.layout.w_link].copy(), np.array([dg[chain.D_ALPHA], dg[chain.D_BETA]])
+    return xd[plant.layout.w_link].copy(), np.array([DiagView(dg).alpha_rad, DiagView(dg).beta_rad])
 
 
 def linearise_gust_at_drogue(plant: PackedPlant, x_eq: np.ndarray, u_trim_deg,

@@ -53,9 +53,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..aero.struts import U_MAX_DEG, U_MIN_DEG
-from ..dynamics import chain
 from ..dynamics.integrate import state_derivative
 from ..dynamics.plant import PackedPlant
+from ..dynamics.records import DiagView
 from ..errors import InputError, check_positive
 from ..frames import quat_multiply, quat_to_dcm
 from ..paper import U0_DEG
@@ -127,9 +127,10 @@ def _outputs(plant: PackedPlant, x: np.ndarray, u_deg, joint_eq: np.ndarray,
     lay = plant.layout
     xd, dg = state_derivative(plant, 0.0, x, u_deg, "stick")
     om = x[lay.omega_drogue]
-    z = np.array([dg[chain.D_RJ + 1] - joint_eq[1], dg[chain.D_RJ + 2] - joint_eq[2],
-                  dg[chain.D_VJ + 1], dg[chain.D_VJ + 2], dg[chain.D_ALPHA] - alpha_eq,
-                  dg[chain.D_BETA], om[1], om[2]])
+    dv = DiagView(dg)
+    z = np.array([dv.joint_ned_m[1] - joint_eq[1], dv.joint_ned_m[2] - joint_eq[2],
+                  dv.joint_velocity_ned_mps[1], dv.joint_velocity_ned_mps[2],
+                  dv.alpha_rad - alpha_eq, dv.beta_rad, om[1], om[2]])
     return xd[lay.w_link], z
 
 
@@ -143,8 +144,8 @@ def linearise_hose(plant: PackedPlant, x_eq: np.ndarray, u_trim_deg=None,
     x_eq = np.asarray(x_eq, float).reshape(-1)
     u0 = np.full(4, U0_DEG) if u_trim_deg is None else np.asarray(u_trim_deg, float)
     xd, dg = state_derivative(plant, 0.0, x_eq, u0, "stick")
-    joint_eq = dg[chain.D_RJ:chain.D_RJ + 3].copy()
-    alpha_eq = float(dg[chain.D_ALPHA])
+    joint_eq = DiagView(dg).joint_ned_m.copy()
+    alpha_eq = float(DiagView(dg).alpha_rad)
     w_dot_eq = np.abs(xd[plant.layout.w_link]).max()
     if w_dot_eq > 1e-6:
         raise InputError("x_eq", f"|w_dot| = {w_dot_eq:.3g} rad/s^2",
@@ -318,14 +319,14 @@ def _with_constant_gust(plant: PackedPlant, g_ned_mps, on_hose: bool) -> PackedP
     """``plant`` with a constant uniform gust ``g_ned_mps`` (kernel gust path, mode 1)."""
     from dataclasses import replace
 
-    from ..dynamics.wind import W_STEADY, W_VTAS, pack_wind
+    from ..dynamics.wind import pack_wind
 
     class _Const:  # a two-sample constant series (GustSeries interface: t_s, gust_ned_mps)
         t_s = np.array([-1.0e3, 1.0e3])
         gust_ned_mps = np.tile(np.asarray(g_ned_mps, float).reshape(1, 3), (2, 1))
 
-    wp, gust = pack_wind(plant.wp[W_VTAS], plant.wp[W_STEADY:W_STEADY + 3], _Const, 1,
-                         on_hose)
+    wp, gust = pack_wind(plant.param("true_airspeed_mps"), plant.param("steady_wind_ned_mps"),
+                         _Const, 1, on_hose)
     return replace(plant, wp=wp, gust=gust)
 
 

@@ -304,11 +304,11 @@ class MpcController:
         self._D_ab = model.D[4:6]
         self._C_qr = model.C[6:8] @ Ti  # drogue q, r of the locked drogue per joint state
         self._Cg_ed = self.gust.C_g[:, 1:3]
-        from ..dynamics import chain
         from ..dynamics.integrate import state_derivative
+        from ..dynamics.records import DiagView
 
         _, dg = state_derivative(model.plant, 0.0, model.x_eq, self.u0, "stick")
-        self._ab_eq = np.array([dg[chain.D_ALPHA], dg[chain.D_BETA]])
+        self._ab_eq = np.array([DiagView(dg).alpha_rad, DiagView(dg).beta_rad])
         self._cache: dict = {}
         self.solve_times_s: list[float] = []
         self.n_fallback = 0

@@ -37,6 +37,13 @@ from ..frames import quat_to_dcm_into as dcm_into
 from . import jitcache  # noqa: F401
 from .actuators import actuator_rate_deg_s
 from .hose_aero import segment_aero_force
+from .records import (
+    ACTUATOR_PARAMS,
+    DIAG,
+    PLANT_PARAMS,
+    WorkArrays,
+    make_work,
+)
 from .wind import wind_at, wind_at_hose
 
 
@@ -45,92 +52,74 @@ def table_available() -> bool:
     return True
 
 
-# ---- layout of the plant parameter vector ``pp`` -------------------------------------------
-P_N = 0  # number of links
-P_L = 1  # link length [m]
-P_ML = 2  # link mass [kg]
-P_DIAM = 3  # hose outer diameter [m]
-P_JAX = 4  # link axial inertia [kg m^2]
-P_JTR = 5  # link transverse inertia about its upper end [kg m^2]
-P_MD = 6  # drogue mass [kg]
-P_CG = 7  # 7..9 drogue c.g. from the ball joint, body [m]
-P_JD = 10  # 10..18 drogue inertia about the ball joint, body, row-major [kg m^2]
-P_G = 19  # gravity [m/s^2]
-P_RHO = 20  # air density [kg/m^3]
-P_CDN = 21  # hose normal drag coefficient
-P_CFT = 22  # hose skin-friction coefficient
-P_HOSE_AERO = 23  # 1 = hose aerodynamics on
-P_AERO = 24  # drogue aero model: -1 none, 0 linear (Eq. 1), 1 table
-P_U0 = 25  # u0 [deg]
-P_ALPHA0 = 26  # alpha0 [deg]
-P_TOSI = 27  # 27..32 coefficient -> SI factors
-P_AREF = 33  # 33..35 aero reference point (relative wind), body, from the joint [m]
-P_FRICTION = 36  # joint friction model: 0 frictionless, 1 viscous, 2 stick-slip
-P_MS = 37  # static friction moment limit [N m]
-P_MK = 38  # kinetic friction moment [N m]
-P_BF = 39  # viscous coefficient b_f [N m s/rad]
-P_SIZE = 40
+# ---- offsets of the flat vectors, generated from the declared layouts (records.py) -------
+_P, _A, _D = PLANT_PARAMS.offset, ACTUATOR_PARAMS.offset, DIAG.offset
+P_N = _P["n_links"]
+P_L = _P["link_length_m"]
+P_ML = _P["link_mass_kg"]
+P_DIAM = _P["hose_diameter_m"]
+P_JAX = _P["link_axial_inertia_kg_m2"]
+P_JTR = _P["link_transverse_inertia_kg_m2"]
+P_MD = _P["drogue_mass_kg"]
+P_CG = _P["drogue_cg_body_m"]  # 3 entries
+P_JD = _P["drogue_inertia_joint_body_kg_m2"]  # 9 entries, row-major
+P_G = _P["gravity_mps2"]
+P_RHO = _P["air_density_kgpm3"]
+P_CDN = _P["hose_cd_normal"]
+P_CFT = _P["hose_cf_tangent"]
+P_HOSE_AERO = _P["hose_aero_on"]
+P_AERO = _P["aero_model_code"]
+P_U0 = _P["u0_deg"]
+P_ALPHA0 = _P["alpha0_deg"]
+P_TOSI = _P["coeff_to_si"]  # 6 entries
+P_AREF = _P["aero_ref_body_m"]  # 3 entries
+P_FRICTION = _P["friction_code"]
+P_MS = _P["static_limit_Nm"]
+P_MK = _P["kinetic_Nm"]
+P_BF = _P["viscous_Nms_rad"]
+P_SIZE = PLANT_PARAMS.size
 
-# ---- layout of the actuator parameter vector ``ap`` ---------------------------------------
-A_TAU = 0  # lag time constant [s]; 0 = ideal
-A_RATE = 1  # rate limit [deg/s]
-A_UMIN = 2  # travel [deg]
-A_UMAX = 3
-A_STUCK_IDX = 4  # -1 none, else 0..3
-A_STUCK_VAL = 5  # [deg]
-A_STUCK_T = 6  # [s]
-A_SIZE = 7
+A_TAU = _A["tau_s"]
+A_RATE = _A["rate_limit_deg_s"]
+A_UMIN = _A["u_min_deg"]
+A_UMAX = _A["u_max_deg"]
+A_STUCK_IDX = _A["stuck_index"]
+A_STUCK_VAL = _A["stuck_value_deg"]
+A_STUCK_T = _A["stuck_time_s"]
+A_SIZE = ACTUATOR_PARAMS.size
 
-# ---- diagnostics written by the RHS -------------------------------------------------------
-D_ALPHA, D_BETA, D_QBAR = 0, 1, 2
-D_AERO = 3  # 3..8 drogue aero force [N] and moment about the joint [N m], drogue body
-D_TANKER_F = 9  # 9..11 force of the tanker on the hose, NED [N]
-D_TENSION = 12  # |tanker force| [N]
-D_JOINT_F = 13  # 13..15 force of the hose on the drogue at the ball joint, NED [N]
-D_JOINT_M = 16  # 16..18 moment of the hose on the drogue (holding or friction), NED [N m]
-D_RJ = 19  # 19..21 ball-joint position, NED [m]
-D_VJ = 22  # 22..24 ball-joint velocity, NED [m/s]
-D_WREL = 25  # 25..27 drogue rate relative to the last link, NED [rad/s]
-D_VAIR = 28  # 28..30 air velocity relative to the drogue's aero reference point, body [m/s]
-D_SIZE = 31
+D_ALPHA = _D["alpha_rad"]
+D_BETA = _D["beta_rad"]
+D_QBAR = _D["qbar_Pa"]
+D_AERO = _D["aero_force_body_N"]  # 6 entries: force, then moment (contiguous)
+D_TANKER_F = _D["tanker_force_ned_N"]
+D_TENSION = _D["hose_tension_N"]
+D_JOINT_F = _D["joint_force_ned_N"]
+D_JOINT_M = _D["joint_moment_ned_Nm"]
+D_RJ = _D["joint_ned_m"]
+D_VJ = _D["joint_velocity_ned_mps"]
+D_WREL = _D["joint_rel_rate_ned_rad_s"]
+D_VAIR = _D["air_velocity_body_mps"]
+D_SIZE = DIAG.size
+assert _D["aero_moment_body_Nm"] == D_AERO + 3  # the kernel writes the 6 loads at once
 
 # friction couple kinds passed to the RHS when the drogue is free
 FRIC_NONE, FRIC_VISCOUS, FRIC_KINETIC = 0, 1, 2
 
 
 class Work:
-    """Preallocated work arrays of :func:`rhs_kernel` for ``n`` links (numba-friendly)."""
+    """Preallocated work arrays of :func:`rhs_kernel` for ``n`` links: ``record`` (a
+    :class:`~paradrogue.dynamics.records.WorkArrays`, what the kernels take); each array is
+    also an attribute (``Work(n).diag``)."""
 
     def __init__(self, n: int) -> None:
-        nb1 = n + 1
-        self.C = np.zeros((nb1, 3, 3))
-        self.om = np.zeros((nb1, 3))
-        self.rj = np.zeros((nb1, 3))
-        self.vj = np.zeros((nb1, 3))
-        self.F = np.zeros((nb1, 3))
-        self.T = np.zeros((nb1, 3))
-        self.mb = np.zeros(nb1)
-        self.sb = np.zeros((nb1, 3))
-        self.JP = np.zeros((nb1, 3, 3))
-        self.d = np.zeros((nb1, 3))
-        self.A = np.zeros((nb1 + 1, 3, 3))
-        self.B = np.zeros((nb1 + 1, 3))
-        self.Minv = np.zeros((nb1, 3, 3))
-        self.SG = np.zeros((nb1, 3, 3))
-        self.Sh = np.zeros((nb1, 3))
-        self.S = np.zeros((nb1, 3, 3))
-        self.kap = np.zeros((nb1, 3))
-        self.acc = np.zeros((nb1 + 1, 3))
-        self.alp = np.zeros((nb1, 3))
-        self.m33 = np.zeros((6, 3, 3))
-        self.v3 = np.zeros((14, 3))
-        self.a6 = np.zeros(6)
-        self.diag = np.zeros(D_SIZE)
+        self.record = make_work(n)
+        for name, arr in zip(self.record._fields, self.record, strict=True):
+            setattr(self, name, arr)
 
-    def tuple(self):
-        return (self.C, self.om, self.rj, self.vj, self.F, self.T, self.mb, self.sb, self.JP,
-                self.d, self.A, self.B, self.Minv, self.SG, self.Sh, self.S, self.kap, self.acc,
-                self.alp, self.m33, self.v3, self.a6, self.diag)
+    def tuple(self) -> WorkArrays:
+        """The record the kernels take (kept under its old name)."""
+        return self.record
 
 
 @nb.njit(cache=True, inline="always")
@@ -200,15 +189,39 @@ def _inv_sym(m, k, out):
 
 
 @nb.njit(cache=True)
-def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, cbeta,
-               ug, ag, bg, tbase, tdelta, wp, gust, fbp,
-               C, om, rj, vj, F, T, mb, sb, JP, d, A, B, Minv, SG, Sh, S, kap, acc, alp,
-               m33, v3, a6, diag, xdot):
+def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     """State derivative ``xdot`` of the plant (see module doc and ``state.StateLayout``).
 
     ``locked`` 1: the ball joint sticks (drogue rigid with the last link); 0: free, with the
     friction couple ``fric_kind`` (FRIC_NONE / FRIC_VISCOUS / FRIC_KINETIC with unit
-    direction ``e_slip`` (NED) of the relative rate: moment on the drogue -M_k e_slip)."""
+    direction ``e_slip`` (NED) of the relative rate: moment on the drogue -M_k e_slip).
+    ``plant`` a :class:`~paradrogue.dynamics.records.PlantArrays`, ``w`` a
+    :class:`~paradrogue.dynamics.records.WorkArrays` (``w.diag`` receives the diagnostics)."""
+    pp = plant.pp
+    ap = plant.ap
+    wp = plant.wp
+    gust = plant.gust
+    fbp = plant.fbp
+    C = w.C
+    om = w.om
+    rj = w.rj
+    vj = w.vj
+    F = w.F
+    T = w.T
+    mb = w.mb
+    sb = w.sb
+    JP = w.JP
+    d = w.d
+    A = w.A
+    B = w.B
+    Minv = w.Minv
+    SG = w.SG
+    Sh = w.Sh
+    S = w.S
+    kap = w.kap
+    acc = w.acc
+    alp = w.alp
+    diag = w.diag
     n = int(pp[P_N])
     L = pp[P_L]
     ml = pp[P_ML]
@@ -217,14 +230,15 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
     iw = 4 * n + 4
     iwd = 6 * n + 4
     iu = 6 * n + 7
-    tmp = v3[0]
-    tmp2 = v3[1]
-    wv = v3[2]
-    vrel = v3[3]
-    ax = v3[4]
-    rpt = v3[5]
-    fpt = v3[6]
-    t3 = v3[7]
+    tmp = w.tmp
+    tmp2 = w.tmp2
+    tmp3 = w.tmp3
+    rpos = w.rpos
+    wind = w.wind
+    vrel = w.vrel
+    ax = w.ax
+    rpt = w.rpt
+    fpt = w.fpt
     # ---- kinematics: attitudes, joint positions and velocities ----
     rj[0, 0] = 0.0
     rj[0, 1] = 0.0
@@ -277,11 +291,11 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
                 xi = 0.5 * L + (gp if q == 1 else -gp)
                 for k in range(3):
                     rpt[k] = -xi * ax[k]
-                    wv[k] = rj[i, k] + rpt[k]
+                    rpos[k] = rj[i, k] + rpt[k]
                 _cross(om[i], rpt, tmp)
-                wind_at_hose(wp, gust, fbp, t, wv, tmp2, t3)
+                wind_at_hose(wp, gust, fbp, t, rpos, wind, tmp3)
                 for k in range(3):
-                    vrel[k] = tmp2[k] - vj[i, k] - tmp[k]
+                    vrel[k] = wind[k] - vj[i, k] - tmp[k]
                 segment_aero_force(ax, vrel, 0.5 * L, pp[P_DIAM], pp[P_RHO], pp[P_CDN],
                                    pp[P_CFT], fpt)
                 _cross(rpt, fpt, tmp)
@@ -290,19 +304,20 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
                     T[i, k] += tmp[k]
     # ---- drogue loads about the ball joint ----
     md = pp[P_MD]
-    jd_b = m33[0]
+    jd_b = w.jd_b
     for a in range(3):
         for b in range(3):
             jd_b[a, b] = pp[P_JD + 3 * a + b]
-    jd = m33[1]
-    _mm(cd_, jd_b, m33[2])
+    jd = w.jd
+    cjd = w.cjd
+    _mm(cd_, jd_b, cjd)
     for a in range(3):
         for b in range(3):
-            jd[a, b] = (m33[2][a, 0] * cd_[b, 0] + m33[2][a, 1] * cd_[b, 1]
-                        + m33[2][a, 2] * cd_[b, 2])
-    sd = v3[8]
-    fd = v3[9]
-    td = v3[10]
+            jd[a, b] = (cjd[a, 0] * cd_[b, 0] + cjd[a, 1] * cd_[b, 1]
+                        + cjd[a, 2] * cd_[b, 2])
+    sd = w.sd
+    fd = w.fd
+    td = w.td
     _mv(cd_, pp[P_CG:P_CG + 3], sd)
     for k in range(3):
         sd[k] *= md
@@ -315,32 +330,34 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
     _mv(cd_, pp[P_AREF:P_AREF + 3], rpt)
     _cross(om[n], rpt, tmp)
     for k in range(3):
-        wv[k] = rj[n, k] + rpt[k]
-    wind_at(wp, gust, fbp, t, wv, tmp2, t3)
+        rpos[k] = rj[n, k] + rpt[k]
+    wind_at(wp, gust, fbp, t, rpos, wind, tmp3)
     for k in range(3):
-        vrel[k] = tmp2[k] - vj[n, k] - tmp[k]
-    _mtv(cd_, vrel, tmp)  # air velocity relative to the drogue, body axes
+        vrel[k] = wind[k] - vj[n, k] - tmp[k]
+    vair = w.vair
+    _mtv(cd_, vrel, vair)  # air velocity relative to the drogue, body axes
+    a6 = w.aero6
     for k in range(3):
-        diag[D_VAIR + k] = tmp[k]
+        diag[D_VAIR + k] = vair[k]
         diag[D_RJ + k] = rj[n, k]
         diag[D_VJ + k] = vj[n, k]
     model = int(pp[P_AERO])
     if model >= 0:
-        alpha, beta = alpha_beta_from_air_velocity(tmp)
-        qbar = 0.5 * pp[P_RHO] * (tmp[0] * tmp[0] + tmp[1] * tmp[1] + tmp[2] * tmp[2])
+        alpha, beta = alpha_beta_from_air_velocity(vair)
+        qbar = 0.5 * pp[P_RHO] * (vair[0] * vair[0] + vair[1] * vair[1] + vair[2] * vair[2])
         if model == 0:
-            aero_loads(c0, cu, calpha, cbeta, x[iu:iu + 4], pp[P_U0], pp[P_ALPHA0], alpha,
-                       beta, qbar, pp[P_TOSI:P_TOSI + 6], a6)
+            aero_loads(plant.c0, plant.cu, plant.calpha, plant.cbeta, x[iu:iu + 4], pp[P_U0],
+                       pp[P_ALPHA0], alpha, beta, qbar, pp[P_TOSI:P_TOSI + 6], a6)
         else:
-            _table_loads(ug, ag, bg, tbase, tdelta, x[iu:iu + 4], alpha, beta, qbar,
-                         pp[P_TOSI:P_TOSI + 6], a6)
+            _table_loads(plant.ug, plant.ag, plant.bg, plant.tbase, plant.tdelta, x[iu:iu + 4],
+                         alpha, beta, qbar, pp[P_TOSI:P_TOSI + 6], a6)
         _mv(cd_, a6[0:3], tmp)
         _mv(cd_, a6[3:6], tmp2)
         for k in range(3):
             fd[k] += tmp[k]
             td[k] += tmp2[k]
     else:
-        alpha, beta = alpha_beta_from_air_velocity(tmp)
+        alpha, beta = alpha_beta_from_air_velocity(vair)
         qbar = 0.0
         for k in range(6):
             a6[k] = 0.0
@@ -350,7 +367,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
     for k in range(6):
         diag[D_AERO + k] = a6[k]
     # ---- joint: merge (locked) or friction couple (free) ----
-    wrel = v3[11]
+    wrel = w.wrel
     for k in range(3):
         wrel[k] = om[n, k] - om[n - 1, k]
         diag[D_WREL + k] = wrel[k] if locked == 0 else 0.0
@@ -359,16 +376,18 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
         nbod = n
         dl = d[last]
         # composite about the last link's upper joint (parallel-axis shift by d)
-        Dm = m33[2]
-        Sm = m33[3]
+        Dm = w.dm_l
+        Sm = w.sm_d
+        DSm = w.dsm
+        SDm = w.sdm
         _skew(dl, Dm)
         _skew(sd, Sm)
-        _mm(Dm, Sm, m33[4])
-        _mm(Sm, Dm, m33[5])
+        _mm(Dm, Sm, DSm)
+        _mm(Sm, Dm, SDm)
         for a in range(3):
             for b in range(3):
                 dd = dl[a] * dl[b] - (dl[0] ** 2 + dl[1] ** 2 + dl[2] ** 2 if a == b else 0.0)
-                JP[last, a, b] += jd[a, b] - m33[4][a, b] - m33[5][a, b] - md * dd
+                JP[last, a, b] += jd[a, b] - DSm[a, b] - SDm[a, b] - md * dd
         _cross(dl, fd, tmp)
         for k in range(3):
             sb[last, k] += md * dl[k] + sd[k]
@@ -377,7 +396,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
         mb[last] += md
     else:
         nbod = n + 1
-        mfr = v3[7]
+        mfr = w.mfr
         if fric_kind == FRIC_VISCOUS:
             for k in range(3):
                 mfr[k] = -pp[P_BF] * wrel[k]
@@ -420,10 +439,12 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
             for k in range(3):
                 for b in range(3):
                     Si[k, b] = 1.0 if k == b else 0.0
-        Dm = m33[2]
-        DA = m33[3]
-        G = m33[4]
-        Mf = m33[5]
+        Dm = w.dm
+        DA = w.da
+        G = w.gm
+        Mf = w.mf
+        Mk = w.mk
+        X = w.xm
         _skew(di, Dm)
         _mm(Dm, Ac, DA)
         # G = [s x] + D A
@@ -438,7 +459,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
         _mv(Ac, kap[i], tmp)
         for k in range(3):
             tmp[k] += bc[k]
-        hv = v3[11]
+        hv = w.hv
         _mv(Dm, tmp, hv)
         _mv(JP[i], wi, tmp)
         _cross(wi, tmp, tmp2)
@@ -449,7 +470,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
         for a in range(3):
             for b in range(3):
                 Mf[a, b] = JP[i, a, b] - Mf[a, b]
-        # Mk = S^T Mf S (k x k, into Mf via m33[1]... use Minv slot as scratch)
+        # Mk = S^T Mf S (k x k); its inverse into Minv[i]
         Ms = Minv[i]
         for a in range(kdof):
             for b in range(kdof):
@@ -457,8 +478,8 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
                 for p_ in range(3):
                     for q_ in range(3):
                         s_ += Si[p_, a] * Mf[p_, q_] * Si[q_, b]
-                m33[0][a, b] = s_
-        _inv_sym(m33[0], kdof, Ms)
+                Mk[a, b] = s_
+        _inv_sym(Mk, kdof, Ms)
         # SG = S^T G (k x 3), Sh = S^T h
         for a in range(kdof):
             s_ = 0.0
@@ -474,18 +495,18 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
             Sh[i, a] = 0.0
             for b in range(3):
                 SG[i, a, b] = 0.0
-        # X = Minv SG (k x 3) into Mf ; A = m I + Ac - SG^T X ; b = -SG^T Minv Sh + ...
+        # X = Minv SG (k x 3); A = m I + Ac - SG^T X ; b = -SG^T Minv Sh + ...
         for a in range(3):
             for b in range(3):
                 s_ = 0.0
                 for p_ in range(kdof):
                     s_ += Ms[a, p_] * SG[i, p_, b]
-                Mf[a, b] = s_
+                X[a, b] = s_
         for a in range(3):
             for b in range(3):
                 s_ = 0.0
                 for p_ in range(kdof):
-                    s_ += SG[i, p_, a] * Mf[p_, b]
+                    s_ += SG[i, p_, a] * X[p_, b]
                 A[i, a, b] = Ac[a, b] - s_ + (mb[i] if a == b else 0.0)
         _cross(wi, si, tmp)
         _cross(wi, tmp, tmp2)
@@ -500,7 +521,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
     acc[0, 0] = 0.0
     acc[0, 1] = 0.0
     acc[0, 2] = 0.0
-    wd = v3[12]
+    wd = w.wd
     for i in range(nbod):
         kdof = 2 if i < n else 3
         pv = acc[i]
@@ -540,12 +561,14 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
             xdot[iwd + k] = tmp[k]
         # holding moment on the drogue: J al + w x J w + s x p_J - T_d
         wl = om[n - 1]
+        wjw = w.wjw
+        sxp = w.sxp
         _mv(jd, al, tmp)
         _mv(jd, wl, tmp2)
-        _cross(wl, tmp2, wv)
-        _cross(sd, pj, rpt)
+        _cross(wl, tmp2, wjw)
+        _cross(sd, pj, sxp)
         for k in range(3):
-            diag[D_JOINT_M + k] = tmp[k] + wv[k] + rpt[k] - td[k]
+            diag[D_JOINT_M + k] = tmp[k] + wjw[k] + sxp[k] - td[k]
         al_ = al
     else:
         al_ = alp[n]
@@ -554,11 +577,14 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, pp, ap, c0, cu, calpha, c
         for k in range(3):
             xdot[iwd + k] = tmp[k]
     # joint force on the drogue: m_d p_J + alpha x s + w x (w x s) - F_d
-    _cross(al_, sd, tmp)
-    _cross(wl, sd, tmp2)
-    _cross(wl, tmp2, wv)
+    axs = w.axs
+    wxs = w.wxs
+    wwxs = w.wwxs
+    _cross(al_, sd, axs)
+    _cross(wl, sd, wxs)
+    _cross(wl, wxs, wwxs)
     for k in range(3):
-        diag[D_JOINT_F + k] = md * pj[k] + tmp[k] + wv[k] - fd[k]
+        diag[D_JOINT_F + k] = md * pj[k] + axs[k] + wwxs[k] - fd[k]
     # ---- quaternion kinematics ----
     for i in range(n):
         tmp[0] = 0.0

@@ -37,18 +37,15 @@ from . import (
 from .chain import Work, dcm_into, mechanical_energy, rhs_kernel
 from .friction import MODE_SLIP, MODE_STICK, breakaway, rate_reversed, restick_check, slip_direction
 from .plant import PackedPlant
+from .records import (
+    make_controller_inputs,
+    make_run_records,
+    make_run_settings,
+    make_sensor_inputs,
+)
 
 CONTROL_PERIOD_S = 0.1
 OMEGA_MAX_RAD_S = 100.0  # runaway rate limit for the divergence check
-
-
-@nb.njit(cache=True)
-def _rhs(t, x, ucmd, locked, fk, e, plant, w, xdot):
-    rhs_kernel(t, x, ucmd, locked, fk, e, plant[0], plant[1], plant[2], plant[3], plant[4],
-               plant[5], plant[6], plant[7], plant[8], plant[9], plant[10], plant[11],
-               plant[12], plant[13], w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7], w[8],
-               w[9], w[10], w[11], w[12], w[13], w[14], w[15], w[16], w[17], w[18], w[19],
-               w[20], w[21], w[22], xdot)
 
 
 @nb.njit(cache=True)
@@ -111,12 +108,15 @@ def _normalize_quats(x, n):
 
 
 @nb.njit(cache=True)
-def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_ref,
-               alpha_ref, ke_max, rec_every, plant, w, t_out, x_out, uc_out, mode_out, d_out,
-               status, s_int, s_gain, s_pos, s_vel, s_ctl, y_hist, z_out, c_lim):
-    """Integrate ``n_steps`` from state ``x`` (modified in place). Records every
-    ``rec_every`` steps and at the end. ``status`` = [code, step, channel]: code 0 ok,
-    1 non-finite state, 2 runaway rate, 3 runaway kinetic energy.
+def run_kernel(x, run, ctrl, sens, plant, w, out):
+    """Integrate ``run.n_steps`` from state ``x`` (modified in place). Records every
+    ``run.rec_every`` steps and at the end into ``out``. ``out.status`` = [code, step,
+    channel, final mode]: code 0 ok, 1 non-finite state, 2 runaway rate, 3 runaway kinetic
+    energy. The records (:mod:`paradrogue.dynamics.records`): ``run`` a ``RunSettings``
+    (t0, dt, n_steps, mode0, ke_max, rec_every), ``ctrl`` a ``ControllerInputs``
+    (u_open, K, ctrl_on, n_ctrl, u_trim, r_ref, alpha_ref, c_lim), ``sens`` a
+    ``SensorInputs``, ``plant`` a ``PlantArrays``, ``w`` a ``WorkArrays``, ``out`` a
+    ``RunRecords`` (t_out, x_out, uc_out, mode_out, d_out, z_out, status).
 
     Sensors and filter (docs/estimation.md; ``s_int[0] == 0``: perfect measurements):
     ``s_int = [on, steps per sensor sample, latency in samples, velocity measured]``,
@@ -129,8 +129,35 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
     to ``u_lo..u_hi`` (the plant's travel unless ``ControllerSpec.travel_deg``) and, if
     ``lead > 0`` (``ControllerSpec.lead_limit_deg``), to ``|u_cmd - u_act| <= lead``; a
     binding clip of either kind freezes the integrals (conditional integration)."""
-    pp = plant[0]
-    ap = plant[1]
+    t0 = run.t0
+    dt = run.dt
+    n_steps = run.n_steps
+    mode0 = run.mode0
+    ke_max = run.ke_max
+    rec_every = run.rec_every
+    u_open = ctrl.u_open
+    K = ctrl.K
+    ctrl_on = ctrl.ctrl_on
+    n_ctrl = ctrl.n_ctrl
+    u_trim = ctrl.u_trim
+    r_ref = ctrl.r_ref
+    alpha_ref = ctrl.alpha_ref
+    c_lim = ctrl.c_lim
+    s_int = sens.ints
+    s_gain = sens.gain
+    s_pos = sens.position_m
+    s_vel = sens.velocity_mps
+    s_ctl = sens.control
+    y_hist = sens.y_hist
+    t_out = out.t_out
+    x_out = out.x_out
+    uc_out = out.uc_out
+    mode_out = out.mode_out
+    d_out = out.d_out
+    z_out = out.z_out
+    status = out.status
+    pp = plant.pp
+    ap = plant.ap
     n = int(pp[chain.P_N])
     nx = x.size
     iu = 6 * n + 7
@@ -141,7 +168,7 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
     umax = ap[chain.A_UMAX]
     tau = ap[chain.A_TAU]
     js = int(ap[chain.A_STUCK_IDX])
-    diag = w[22]
+    diag = w.diag
     k1 = np.zeros(nx)
     k2 = np.zeros(nx)
     k3 = np.zeros(nx)
@@ -193,7 +220,7 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
         locked = 1 if mode == MODE_STICK else 0
         # ---- sensor sample and filter (beyond the paper; off: perfect measurements) ----
         if s_on == 1 and step % n_sens == 0:
-            _rhs(t, x, ucmd, locked, fk, e, plant, w, k1)
+            rhs_kernel(t, x, ucmd, locked, fk, e, plant, w, k1)
             for a in range(2):
                 y_hist[ks, a] = diag[chain.D_RJ + 1 + a] + s_pos[ks, a]
                 y_hist[ks, 2 + a] = diag[chain.D_VJ + 1 + a] + s_vel[ks, a]
@@ -214,7 +241,7 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
             ks += 1
         # ---- controller sample (ZOH) ----
         if ctrl_on == 1 and step % n_ctrl == 0:
-            _rhs(t, x, ucmd, locked, fk, e, plant, w, k1)
+            rhs_kernel(t, x, ucmd, locked, fk, e, plant, w, k1)
             z[0] = diag[chain.D_RJ + 1] - r_ref[1]
             z[1] = diag[chain.D_RJ + 2] - r_ref[2]
             z[2] = diag[chain.D_VJ + 1]
@@ -279,14 +306,14 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
         if js >= 0 and t >= ap[chain.A_STUCK_T]:
             x[iu + js] = ap[chain.A_STUCK_VAL]
         # ---- k1 and the breakaway test ----
-        _rhs(t, x, ucmd, locked, fk, e, plant, w, k1)
+        rhs_kernel(t, x, ucmd, locked, fk, e, plant, w, k1)
         if locked == 1:
             for k in range(3):
                 hold[k] = diag[chain.D_JOINT_M + k]
             if breakaway(hold, m_s, e):
                 mode = MODE_SLIP
                 locked = 0
-                _rhs(t, x, ucmd, locked, fk, e, plant, w, k1)
+                rhs_kernel(t, x, ucmd, locked, fk, e, plant, w, k1)
         # ---- record ----
         if step % rec_every == 0 or step == n_steps:
             t_out[irec] = t
@@ -306,13 +333,13 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
         h2 = 0.5 * dt
         for k in range(nx):
             xs[k] = x[k] + h2 * k1[k]
-        _rhs(t + h2, xs, ucmd, locked, fk, e, plant, w, k2)
+        rhs_kernel(t + h2, xs, ucmd, locked, fk, e, plant, w, k2)
         for k in range(nx):
             xs[k] = x[k] + h2 * k2[k]
-        _rhs(t + h2, xs, ucmd, locked, fk, e, plant, w, k3)
+        rhs_kernel(t + h2, xs, ucmd, locked, fk, e, plant, w, k3)
         for k in range(nx):
             xs[k] = x[k] + dt * k3[k]
-        _rhs(t + dt, xs, ucmd, locked, fk, e, plant, w, k4)
+        rhs_kernel(t + dt, xs, ucmd, locked, fk, e, plant, w, k4)
         for k in range(nx):
             x[k] += dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
         t = t0 + (step + 1) * dt
@@ -330,7 +357,7 @@ def run_kernel(x, t0, dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim, r_
                     xs[k] = x[k]
                 _relative_quat(xs, n, q_rel)
                 _slave_drogue(xs, n, q_rel, c_l, c_d, tmp)
-                _rhs(t, xs, ucmd, 1, fk, e, plant, w, k2)
+                rhs_kernel(t, xs, ucmd, 1, fk, e, plant, w, k2)
                 for k in range(3):
                     hold[k] = diag[chain.D_JOINT_M + k]
                 if restick_check(hold, m_s):
@@ -435,10 +462,6 @@ def divergence_message(status: np.ndarray, x: np.ndarray, layout, t0_s: float, d
     return f"simulation diverged at t = {t_fail:.3f} s: {what[int(status[0])]}"
 
 
-def _kernel_args(plant: PackedPlant) -> tuple:
-    return plant.args
-
-
 def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM_DT_S,
         u_open_deg=None, controller: ControllerSpec | None = None, record_every: int = 1,
         stick_at_start: bool = True, t0_s: float = 0.0, ke_max_J: float | None = None,
@@ -509,28 +532,21 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
     sens = sensors_off_arrays()
     if controller is not None and controller.sensors is not None:
         sens = controller.sensors.kernel_arrays(n_steps, dt, float(controller.period_s))
-    y_hist = np.zeros((sens["position_m"].shape[0], 4))
     if ke_max_J is None:
         ke_max_J = kinetic_energy_limit(plant)
-    nrec = n_steps // rec + 2
-    t_out = np.zeros(nrec)
-    x_out = np.zeros((nrec, lay.size))
-    uc_out = np.zeros((nrec, 4))
-    mode_out = np.zeros(nrec, dtype=np.int64)
-    d_out = np.zeros((nrec, chain.D_SIZE))
-    z_out = np.zeros((nrec, 8))
-    status = np.zeros(4, dtype=np.int64)
-    w = (work or Work(plant.n_links)).tuple()
+    out = make_run_records(n_steps // rec + 2, lay.size)
+    w = (work or Work(plant.n_links)).record
     mode0 = MODE_STICK if stick_at_start else MODE_SLIP
-    nr = run_kernel(x, float(t0_s), dt, n_steps, mode0, u_open, K, ctrl_on, n_ctrl, u_trim,
-                    r_ref, float(alpha_ref), float(ke_max_J), rec, _kernel_args(plant), w,
-                    t_out, x_out, uc_out,
-                    mode_out, d_out, status, sens["ints"], sens["gain"], sens["position_m"],
-                    sens["velocity_mps"], sens["control"], y_hist, z_out, c_lim)
+    nr = run_kernel(x, make_run_settings(t0_s, dt, n_steps, mode0, ke_max_J, rec),
+                    make_controller_inputs(u_open, K, ctrl_on, n_ctrl, u_trim, r_ref,
+                                           alpha_ref, c_lim),
+                    make_sensor_inputs(sens), plant.arrays, w, out)
+    status = out.status
     if status[0] != 0:
         raise DivergenceError(divergence_message(status, x, lay, t0_s, dt, ke_max_J))
-    return RawRun(plant, t_out[:nr], x_out[:nr], uc_out[:nr], mode_out[:nr], d_out[:nr],
-                  int(status[3]), z_out[:nr] if controller is not None else None,
+    return RawRun(plant, out.t_out[:nr], out.x_out[:nr], out.uc_out[:nr], out.mode_out[:nr],
+                  out.d_out[:nr], int(status[3]),
+                  out.z_out[:nr] if controller is not None else None,
                   sens if sens["ints"][0] == 1 else None)
 
 
@@ -556,8 +572,8 @@ def state_derivative(plant: PackedPlant, t: float, x, u_cmd_deg=None, joint: str
     e = np.asarray(slip_direction_ned, float).reshape(3)
     w = Work(plant.n_links)
     xdot = np.zeros_like(x)
-    _rhs(float(t), x, np.ascontiguousarray(u), locked, fk, e, _kernel_args(plant), w.tuple(),
-         xdot)
+    rhs_kernel(float(t), x, np.ascontiguousarray(u), locked, fk, e, plant.arrays, w.record,
+               xdot)
     return xdot, w.diag.copy()
 
 

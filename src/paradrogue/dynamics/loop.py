@@ -27,28 +27,37 @@ from ..errors import DivergenceError, InputError, check_positive
 from ..paper import SIM_DT_S
 from ..protocols import ControllerContext, Measurement
 from . import chain
-from .chain import Work
+from .chain import Work, rhs_kernel
 from .friction import MODE_SLIP, MODE_STICK
-from .integrate import RawRun, _rhs, divergence_message, kinetic_energy_limit
+from .integrate import RawRun, divergence_message, kinetic_energy_limit, sensors_off_arrays
 from .plant import PackedPlant
+from .records import (
+    DiagView,
+    WorkArrays,
+    make_controller_inputs,
+    make_run_records,
+    make_run_settings,
+    make_sensor_inputs,
+)
 
 
 def measure(plant: PackedPlant, x: np.ndarray, t_s: float, u_cmd_deg: np.ndarray,
-            reference_ned_m: np.ndarray, work: tuple | None = None) -> Measurement:
+            reference_ned_m: np.ndarray, work: WorkArrays | None = None) -> Measurement:
     """The :class:`Measurement` of state ``x`` at ``t_s`` (kinematic quantities only: the
-    joint's friction mode does not enter them)."""
-    w = work if work is not None else Work(plant.n_links).tuple()
+    joint's friction mode does not enter them). ``work``: a ``records.WorkArrays`` to reuse."""
+    w = work if work is not None else Work(plant.n_links).record
     lay = plant.layout
     xdot = np.zeros(lay.size)
-    _rhs(float(t_s), x, u_cmd_deg, 0, chain.FRIC_NONE, np.zeros(3), plant.args, w, xdot)
-    d = w[22]
-    rj = d[chain.D_RJ:chain.D_RJ + 3].copy()
+    rhs_kernel(float(t_s), x, np.ascontiguousarray(u_cmd_deg, dtype=float), 0,
+               chain.FRIC_NONE, np.zeros(3), plant.arrays, w, xdot)
+    d = DiagView(w.diag)
+    rj = d.joint_ned_m.copy()
     return Measurement(
         t_s=float(t_s),
         joint_error_ned_m=rj - reference_ned_m,
-        joint_velocity_ned_mps=d[chain.D_VJ:chain.D_VJ + 3].copy(),
-        alpha_rad=float(d[chain.D_ALPHA]),
-        beta_rad=float(d[chain.D_BETA]),
+        joint_velocity_ned_mps=d.joint_velocity_ned_mps.copy(),
+        alpha_rad=float(d.alpha_rad),
+        beta_rad=float(d.beta_rad),
         omega_body_rad_s=x[lay.omega_drogue].copy(),
         actuator_deg=x[lay.u_act].copy(),
         u_cmd_prev_deg=np.array(u_cmd_deg, dtype=float),
@@ -122,7 +131,7 @@ def run_with_controller(plant: PackedPlant, x0: np.ndarray, duration_s: float,
         raise DivergenceError(f"t = {t0_s:.3f} s: initial state {lay.state_names[bad]} is "
                               f"{x[bad]}")
     ref = np.asarray(ctx.reference_ned_m, dtype=float).reshape(3)
-    u_min, u_max = float(plant.ap[chain.A_UMIN]), float(plant.ap[chain.A_UMAX])  # travel
+    u_min, u_max = plant.param("u_min_deg"), plant.param("u_max_deg")  # travel
     u_cmd = x[lay.u_act].copy() if u_init_deg is None else \
         np.clip(np.asarray(u_init_deg, float).reshape(4), u_min, u_max)
     if ke_max_J is None:
@@ -133,21 +142,14 @@ def run_with_controller(plant: PackedPlant, x0: np.ndarray, duration_s: float,
     # kernel arrays, allocated once and reused by every segment
     rec_k = rec if n_ctrl % rec == 0 else 1
     nrec_seg = n_ctrl // rec_k + 2
-    t_seg = np.zeros(nrec_seg)
-    x_seg = np.zeros((nrec_seg, lay.size))
-    uc_seg = np.zeros((nrec_seg, 4))
-    mode_seg = np.zeros(nrec_seg, dtype=np.int64)
-    d_seg = np.zeros((nrec_seg, chain.D_SIZE))
-    z_seg = np.zeros((nrec_seg, 8))
-    status = np.zeros(4, dtype=np.int64)
-    w = Work(plant.n_links).tuple()
+    seg = make_run_records(nrec_seg, lay.size)
+    t_seg, x_seg, uc_seg, mode_seg, d_seg, status = (seg.t_out, seg.x_out, seg.uc_out,
+                                                     seg.mode_out, seg.d_out, seg.status)
+    w = Work(plant.n_links).record
+    arrays = plant.arrays
     K0 = np.zeros((4, 8))
     zeros3 = np.zeros(3)
-    sens_i = np.zeros(4, dtype=np.int64)
-    sens_g = np.zeros((2, 2, 2))
-    sens_p = np.zeros((1, 2))
-    sens_c = np.zeros((1, 4))
-    y_hist = np.zeros((1, 4))
+    sens = make_sensor_inputs(sensors_off_arrays())
     c_lim = np.array([0.0, u_min, u_max])  # no controller inside the kernel: its limits off
     out_t, out_x, out_u, out_m, out_d = [], [], [], [], []
     mode = MODE_STICK if stick_at_start else MODE_SLIP
@@ -158,10 +160,9 @@ def run_with_controller(plant: PackedPlant, x0: np.ndarray, duration_s: float,
         meas = measure(plant, x, t_k, u_cmd, ref, w)
         u_cmd = _command(controller, t_k, meas, u_min, u_max)
         n_here = min(n_ctrl, n_steps - step0)
-        nr = run_kernel(x, t_k, dt, n_here, mode, u_cmd, K0, 0, 1, u_cmd, zeros3, 0.0,
-                        float(ke_max_J), rec_k, plant.args, w, t_seg, x_seg, uc_seg, mode_seg,
-                        d_seg, status, sens_i, sens_g, sens_p, sens_p, sens_c, y_hist, z_seg,
-                        c_lim)
+        nr = run_kernel(x, make_run_settings(t_k, dt, n_here, mode, ke_max_J, rec_k),
+                        make_controller_inputs(u_cmd, K0, 0, 1, u_cmd, zeros3, 0.0, c_lim),
+                        sens, arrays, w, seg)
         if status[0] != 0:
             raise DivergenceError(divergence_message(status, x, lay, t_k, dt, ke_max_J))
         last = k == n_seg - 1

@@ -1,12 +1,15 @@
 """Build the hose-drogue plant once and pack it into flat arrays for the compiled loop.
 
 ``PlantConfig`` holds the physical choices (SI); :func:`build_plant` returns a
-:class:`PackedPlant` whose ``args`` tuple is what the numba kernels take.
+:class:`PackedPlant` whose ``arrays`` record (``records.PlantArrays``) is what the numba
+kernels take. Python code reads the packed parameters by name (:meth:`PackedPlant.param`)
+and changes them on a copy (:meth:`PackedPlant.with_params`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import math
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -21,10 +24,15 @@ from . import chain
 from .actuators import ActuatorModel
 from .friction import JointFriction
 from .hose_aero import HoseAeroCoefficients
+from .records import ACTUATOR_PARAMS, PLANT_PARAMS, WIND_PARAMS, PlantArrays
 from .state import StateLayout
 from .wind import forebody_available, pack_wind
 
 AERO_MODELS = {"none": -1, "linear": 0, "table": 1}
+SCALE_FIELDS = ("drogue_mass_scale", "hose_mass_scale", "aero_force_scale",
+                "aero_moment_scale", "aero_control_scale")
+_AERO_SCALES = SCALE_FIELDS[2:]
+_LAYOUTS = (("pp", PLANT_PARAMS), ("ap", ACTUATOR_PARAMS), ("wp", WIND_PARAMS))
 
 
 @dataclass(frozen=True)
@@ -51,8 +59,21 @@ class PlantConfig:
     forebody: object | None = None  # a ForebodyModel (packed()) or a float array
     gravity_mps2: float = paper_g()
     table_aero: object | None = None  # a TableAero (packed()) when aero_model == "table"
+    # plant-uncertainty factors (campaigns, docs/campaigns.md), applied by build_plant: the
+    # drogue's mass and inertia, the hose links' mass and inertias, and the linear model's
+    # (Eq. 1) force rows, moment rows and control derivatives; 1 = nominal
+    drogue_mass_scale: float = 1.0
+    hose_mass_scale: float = 1.0
+    aero_force_scale: float = 1.0
+    aero_moment_scale: float = 1.0
+    aero_control_scale: float = 1.0
 
     def __post_init__(self) -> None:
+        for name in SCALE_FIELDS:
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v) \
+                    or v <= 0.0:
+                raise InputError(name, v, "must be a finite factor > 0")
         if not isinstance(self.n_links, int) or not 1 <= self.n_links <= 200:
             raise InputError("hose.links", self.n_links, "must be an integer 1..200")
         if isinstance(self.aero_model, str):
@@ -90,9 +111,41 @@ class PackedPlant:
         return self.layout.state_names
 
     @property
-    def args(self) -> tuple:
-        """(pp, ap, c0, cu, calpha, cbeta, ug, ag, bg, base, delta, wp, gust, fbp)."""
-        return (self.pp, self.ap, *self.aero_arrays, self.wp, self.gust, self.fbp)
+    def arrays(self) -> PlantArrays:
+        """The kernels' argument record: (pp, ap, c0, cu, calpha, cbeta, ug, ag, bg, tbase,
+        tdelta, wp, gust, fbp) by name (``records.PLANT_ARRAY_FIELDS``)."""
+        return PlantArrays(self.pp, self.ap, *self.aero_arrays, self.wp, self.gust, self.fbp)
+
+    @property
+    def args(self) -> PlantArrays:
+        """Old name of :attr:`arrays`."""
+        return self.arrays
+
+    def param(self, name: str):
+        """A packed parameter by name: a field of ``records.PLANT_PARAMS`` (``pp``),
+        ``ACTUATOR_PARAMS`` (``ap``) or ``WIND_PARAMS`` (``wp``); a float for a scalar
+        field, else a copy shaped as declared (e.g. ``param("drogue_inertia_joint_body_kg_m2")``
+        is (3, 3))."""
+        for attr, lay in _LAYOUTS:
+            if name in lay.offset:
+                v = lay.get(getattr(self, attr), name)
+                return float(v) if not lay.shape[name] else np.array(v)
+        raise InputError("param", name, "not a packed plant parameter (fields: " + ", ".join(
+            n for _, lay in _LAYOUTS for n in lay.names()) + ")")
+
+    def with_params(self, **values) -> PackedPlant:
+        """A copy with the named packed parameters (as :meth:`param`) replaced; the arrays
+        it changes are copied, the others shared."""
+        new: dict[str, np.ndarray] = {}
+        for name, value in values.items():
+            for attr, lay in _LAYOUTS:
+                if name in lay.offset:
+                    arr = new.setdefault(attr, getattr(self, attr).copy())
+                    lay.set(arr, name, value)
+                    break
+            else:
+                self.param(name)  # raises, naming the fields
+        return replace(self, **new)
 
     def pack_state(self, link_quats, drogue_quat, link_omega=None, drogue_omega=None,
                    u_act_deg=None) -> np.ndarray:
@@ -122,6 +175,11 @@ def build_plant(cfg: PlantConfig) -> PackedPlant:
     pp[chain.P_MD] = dm.mass_kg
     pp[chain.P_CG:chain.P_CG + 3] = dm.cg_body_m
     pp[chain.P_JD:chain.P_JD + 9] = np.asarray(dm.inertia_joint_body_kg_m2).ravel()
+    # plant uncertainty (campaigns): scaled after packing, as the campaign factors always were
+    pp[chain.P_MD] *= cfg.drogue_mass_scale
+    pp[chain.P_JD:chain.P_JD + 9] *= cfg.drogue_mass_scale
+    for k in (chain.P_ML, chain.P_JAX, chain.P_JTR):
+        pp[k] *= cfg.hose_mass_scale
     pp[chain.P_G] = check_range("gravity_mps2", cfg.gravity_mps2, 0.0, 20.0, "m/s^2")
     pp[chain.P_RHO] = fc.density_kgpm3
     pp[chain.P_CDN] = cfg.hose_aero.cd_normal
@@ -145,6 +203,17 @@ def build_plant(cfg: PlantConfig) -> PackedPlant:
     pp[chain.P_BF] = cfg.joint.b_f_Nms_rad
     table_arrays = tuple(np.ascontiguousarray(a, dtype=np.float64) for a in ka.table)
     linear_arrays = tuple(np.ascontiguousarray(a, dtype=np.float64) for a in ka.linear)
+    scaled = [k for k in _AERO_SCALES if getattr(cfg, k) != 1.0]
+    if scaled:
+        if ka.code != 0 or pp[chain.P_AERO] != 0:
+            raise InputError(scaled[0], getattr(cfg, scaled[0]), "aerodynamic scale factors "
+                             "need the linear aero model (drogue.aero = 'linear')")
+        c0, cu, ca, cb = (a.copy() for a in linear_arrays[:4])
+        for a in (c0, ca, cb):  # Eq. 1 rows: 0..2 forces, 3..5 moments
+            a[:3] *= cfg.aero_force_scale
+            a[3:] *= cfg.aero_moment_scale
+        cu *= cfg.aero_control_scale
+        linear_arrays = (c0, cu, ca, cb, *linear_arrays[4:])
     ap = np.zeros(chain.A_SIZE)
     if not isinstance(cfg.actuators, ActuatorModel):
         raise InputError("actuators", type(cfg.actuators).__name__,

@@ -20,6 +20,7 @@ import numpy as np
 
 from ..disturbances.forebody import forebody_wind_ned as _forebody_kernel
 from . import jitcache  # noqa: F401  (stale-cache guard, must run before the kernels load)
+from .records import WIND_PARAMS
 
 
 def forebody_available() -> bool:
@@ -27,14 +28,14 @@ def forebody_available() -> bool:
     return True
 
 
-# layout of the float parameter vector ``wp`` of :func:`wind_at`
-W_VTAS = 0  # true airspeed [m/s]
-W_STEADY = 1  # 1..3 steady wind NED [m/s]
-W_GUST_MODE = 4  # 0 none, 1 uniform, 2 frozen convected
-W_GUST_T0 = 5  # first sample time [s]
-W_GUST_DT = 6  # sample spacing [s]
-W_GUST_HOSE = 7  # 1: gusts act on the hose and the drogue; 0: on the drogue only (paper)
-W_SIZE = 8
+# offsets of the float parameter vector ``wp`` of :func:`wind_at` (records.WIND_PARAMS)
+W_VTAS = WIND_PARAMS.offset["true_airspeed_mps"]
+W_STEADY = WIND_PARAMS.offset["steady_wind_ned_mps"]  # 3 entries
+W_GUST_MODE = WIND_PARAMS.offset["gust_mode"]
+W_GUST_T0 = WIND_PARAMS.offset["gust_t0_s"]
+W_GUST_DT = WIND_PARAMS.offset["gust_dt_s"]
+W_GUST_HOSE = WIND_PARAMS.offset["gust_on_hose"]
+W_SIZE = WIND_PARAMS.size
 
 
 @nb.njit(cache=True)

@@ -21,7 +21,6 @@ import numpy as np
 
 from ..aero.struts import U_MAX_DEG, U_MIN_DEG
 from ..control.actuators import ActuatorModel, bandwidth_for_rate_hz
-from ..dynamics import chain
 from ..dynamics.friction import JointFriction
 from ..dynamics.hose_aero import HoseAeroCoefficients
 from ..dynamics.integrate import ControllerSpec, run
@@ -390,29 +389,24 @@ def sensors_for(sc: Scenario, seed: int):
     return LoopSensors(model, int(seed))
 
 
-def _scale_plant(plant: PackedPlant, ov: dict) -> PackedPlant:
-    """Apply the campaign's plant-uncertainty factors to the packed arrays."""
-    pp = plant.pp.copy()
-    arrays = list(plant.aero_arrays)
-    fd = ov.get("drogue_mass_scale", 1.0)
-    pp[chain.P_MD] *= fd
-    pp[chain.P_JD:chain.P_JD + 9] *= fd
-    fh = ov.get("hose_mass_scale", 1.0)
-    for k in (chain.P_ML, chain.P_JAX, chain.P_JTR):
-        pp[k] *= fh
-    aero_keys = ("aero_force_scale", "aero_moment_scale", "aero_control_scale")
-    if any(k in ov for k in aero_keys):
-        if int(pp[chain.P_AERO]) != 0:
-            name = next(k for k in aero_keys if k in ov)
-            raise InputError(name, ov[name], "aerodynamic scale factors need the linear "
-                             "aero model (drogue.aero = 'linear')")
-        c0, cu, ca, cb = (a.copy() for a in arrays[:4])
-        for a in (c0, ca, cb):  # Eq. 1 rows: 0..2 forces, 3..5 moments
-            a[:3] *= ov.get("aero_force_scale", 1.0)
-            a[3:] *= ov.get("aero_moment_scale", 1.0)
-        cu *= ov.get("aero_control_scale", 1.0)
-        arrays[:4] = [c0, cu, ca, cb]
-    return replace(plant, pp=pp, aero_arrays=tuple(arrays))
+_PLANT_SCALES = ("drogue_mass_scale", "hose_mass_scale", "aero_force_scale",
+                 "aero_moment_scale", "aero_control_scale")
+_AERO_SCALE_KEYS = _PLANT_SCALES[2:]
+
+
+def _scaled_config(cfg: PlantConfig, ov: dict) -> PlantConfig:
+    """The campaign's plant-uncertainty factors (``PlantConfig.*_scale``, applied by
+    ``build_plant``)."""
+    upd = {k: float(ov[k]) for k in _PLANT_SCALES if k in ov}
+    return replace(cfg, **upd) if upd else cfg
+
+
+def _check_aero_scales(plant: PackedPlant, ov: dict) -> None:
+    """Aerodynamic factors (even a factor of 1) need the linear aero model."""
+    if any(k in ov for k in _AERO_SCALE_KEYS) and int(plant.param("aero_model_code")) != 0:
+        name = next(k for k in _AERO_SCALE_KEYS if k in ov)
+        raise InputError(name, ov[name], "aerodynamic scale factors need the linear "
+                         "aero model (drogue.aero = 'linear')")
 
 
 # ---------------------------------------------------------------- preparation
@@ -540,8 +534,8 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
                  -float(ov.get("receiver_start_east_m", -f.start_port_m)),
                  float(ov.get("receiver_start_down_m", f.start_below_m)))
     fb = forebody_for(sc, ref, start, ov.get("receiver_closure_mps"))
-    plant = build_plant(plant_config(sc, plant_act, gusts, fb))
-    plant = _scale_plant(plant, ov)
+    plant = build_plant(_scaled_config(plant_config(sc, plant_act, gusts, fb), ov))
+    _check_aero_scales(plant, ov)
     ql, qd = np.asarray(st_cat.link_quat), np.asarray(st_cat.drogue_quat)
     # the run starts from the static state of the initial actuator setting (the natural
     # catenary, or the reference trim when offset-holding) plus the initial offset

@@ -164,16 +164,15 @@ def compound_pendulum_hz(plant: PackedPlant, plane: str = "vertical") -> float:
     """Small-oscillation frequency [Hz] of one link plus the stuck drogue hanging in vacuum:
     ``f = sqrt(m g l_cg / I_pin) / 2 pi`` from the rod and drogue properties (pitch: I_yy,
     lateral: I_zz of the drogue about the joint)."""
-    from ..dynamics import chain
-
-    pp = plant.pp
-    if int(pp[chain.P_N]) != 1:
-        raise InputError("n_links", int(pp[chain.P_N]), "the compound pendulum has one link")
-    length, ml, md, g = pp[chain.P_L], pp[chain.P_ML], pp[chain.P_MD], pp[chain.P_G]
-    c = abs(pp[chain.P_CG])
-    jd = pp[chain.P_JD:chain.P_JD + 9].reshape(3, 3)
+    p = plant.param
+    if int(p("n_links")) != 1:
+        raise InputError("n_links", int(p("n_links")), "the compound pendulum has one link")
+    length, ml, md, g = (p("link_length_m"), p("link_mass_kg"), p("drogue_mass_kg"),
+                         p("gravity_mps2"))
+    c = abs(p("drogue_cg_body_m")[0])
+    jd = p("drogue_inertia_joint_body_kg_m2")
     i_d = jd[1, 1] if plane == "vertical" else jd[2, 2]
-    i_pin = pp[chain.P_JTR] + i_d + md * (length**2 + 2.0 * length * c)
+    i_pin = p("link_transverse_inertia_kg_m2") + i_d + md * (length**2 + 2.0 * length * c)
     return math.sqrt((ml * length / 2 + md * (length + c)) * g / i_pin) / (2 * math.pi)
 
 
@@ -210,15 +209,8 @@ def hanging_chain_hz(length_m: float, mass_per_length_kgpm: float, tip_mass_kg: 
 def vacuum_point_mass_plant(n_links: int) -> PackedPlant:
     """A hanging chain in vacuum with the drogue reduced to a point mass at the ball joint
     (its c.g. offset and inertia set to zero), for the continuum reference."""
-    from dataclasses import replace
-
-    from ..dynamics import chain
-
     p = build_plant(PlantConfig(n_links=int(n_links), aero_model="none", hose_aero_on=False))
-    pp = p.pp.copy()
-    pp[chain.P_CG:chain.P_CG + 3] = 0.0
-    pp[chain.P_JD:chain.P_JD + 9] = 0.0
-    return replace(p, pp=pp)
+    return p.with_params(drogue_cg_body_m=0.0, drogue_inertia_joint_body_kg_m2=0.0)
 
 
 def hanging_rest_state(plant: PackedPlant) -> np.ndarray:
