@@ -56,7 +56,7 @@ import scipy.sparse as sp
 from ..aero.struts import U_MAX_DEG, U_MIN_DEG
 from ..dynamics.chain import Work
 from ..dynamics.friction import MODE_SLIP, MODE_STICK
-from ..dynamics.integrate import run_kernel
+from ..dynamics.integrate import call_run_kernel
 from ..dynamics.plant import PackedPlant
 from ..dynamics.records import (
     DiagView,
@@ -194,7 +194,7 @@ class _Stepper:
         """(x at the period's end, joint NED at steps 1..n (n, 3), stuck at the next start)."""
         xx = np.array(x, dtype=float)
         mode0 = MODE_STICK if stick else MODE_SLIP
-        nr = run_kernel(xx, make_run_settings(t0_s, self.dt, self.n, mode0, self.ke_max, 1),
+        nr = call_run_kernel(xx, make_run_settings(t0_s, self.dt, self.n, mode0, self.ke_max, 1),
                         make_controller_inputs(u_deg, self.K, 0, 1, self.u_trim, self.r_ref,
                                                0.0, self.c_lim),
                         self.sens, self.arrays, self.w, self.out)

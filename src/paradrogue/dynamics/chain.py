@@ -41,6 +41,8 @@ from .records import (
     ACTUATOR_PARAMS,
     DIAG,
     PLANT_PARAMS,
+    WORK_MATRICES,
+    WORK_VECTORS,
     WorkArrays,
     make_work,
 )
@@ -102,6 +104,45 @@ D_WREL = _D["joint_rel_rate_ned_rad_s"]
 D_VAIR = _D["air_velocity_body_mps"]
 D_SIZE = DIAG.size
 assert _D["aero_moment_body_Nm"] == D_AERO + 3  # the kernel writes the 6 loads at once
+
+# rows of the work record's intermediate blocks (records.WORK_VECTORS / WORK_MATRICES)
+_V = {name: i for i, (name, _) in enumerate(WORK_VECTORS)}
+_M = {name: i for i, (name, _) in enumerate(WORK_MATRICES)}
+V_TMP = _V["tmp"]
+V_TMP2 = _V["tmp2"]
+V_TMP3 = _V["tmp3"]
+V_AX = _V["ax"]
+V_RPT = _V["rpt"]
+V_RPOS = _V["rpos"]
+V_WIND = _V["wind"]
+V_VREL = _V["vrel"]
+V_FPT = _V["fpt"]
+V_SD = _V["sd"]
+V_FD = _V["fd"]
+V_TD = _V["td"]
+V_VAIR = _V["vair"]
+V_WREL = _V["wrel"]
+V_MFR = _V["mfr"]
+V_HV = _V["hv"]
+V_WD = _V["wd"]
+V_WJW = _V["wjw"]
+V_SXP = _V["sxp"]
+V_AXS = _V["axs"]
+V_WXS = _V["wxs"]
+V_WWXS = _V["wwxs"]
+M_JD_B = _M["jd_b"]
+M_CJD = _M["cjd"]
+M_JD = _M["jd"]
+M_DM_L = _M["dm_l"]
+M_SM_D = _M["sm_d"]
+M_DSM = _M["dsm"]
+M_SDM = _M["sdm"]
+M_DM = _M["dm"]
+M_DA = _M["da"]
+M_GM = _M["gm"]
+M_MF = _M["mf"]
+M_MK = _M["mk"]
+M_XM = _M["xm"]
 
 # friction couple kinds passed to the RHS when the drogue is free
 FRIC_NONE, FRIC_VISCOUS, FRIC_KINETIC = 0, 1, 2
@@ -230,15 +271,15 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     iw = 4 * n + 4
     iwd = 6 * n + 4
     iu = 6 * n + 7
-    tmp = w.tmp
-    tmp2 = w.tmp2
-    tmp3 = w.tmp3
-    rpos = w.rpos
-    wind = w.wind
-    vrel = w.vrel
-    ax = w.ax
-    rpt = w.rpt
-    fpt = w.fpt
+    tmp = w.vec[V_TMP]
+    tmp2 = w.vec[V_TMP2]
+    tmp3 = w.vec[V_TMP3]
+    rpos = w.vec[V_RPOS]
+    wind = w.vec[V_WIND]
+    vrel = w.vec[V_VREL]
+    ax = w.vec[V_AX]
+    rpt = w.vec[V_RPT]
+    fpt = w.vec[V_FPT]
     # ---- kinematics: attitudes, joint positions and velocities ----
     rj[0, 0] = 0.0
     rj[0, 1] = 0.0
@@ -304,20 +345,20 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
                     T[i, k] += tmp[k]
     # ---- drogue loads about the ball joint ----
     md = pp[P_MD]
-    jd_b = w.jd_b
+    jd_b = w.mat[M_JD_B]
     for a in range(3):
         for b in range(3):
             jd_b[a, b] = pp[P_JD + 3 * a + b]
-    jd = w.jd
-    cjd = w.cjd
+    jd = w.mat[M_JD]
+    cjd = w.mat[M_CJD]
     _mm(cd_, jd_b, cjd)
     for a in range(3):
         for b in range(3):
             jd[a, b] = (cjd[a, 0] * cd_[b, 0] + cjd[a, 1] * cd_[b, 1]
                         + cjd[a, 2] * cd_[b, 2])
-    sd = w.sd
-    fd = w.fd
-    td = w.td
+    sd = w.vec[V_SD]
+    fd = w.vec[V_FD]
+    td = w.vec[V_TD]
     _mv(cd_, pp[P_CG:P_CG + 3], sd)
     for k in range(3):
         sd[k] *= md
@@ -334,7 +375,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     wind_at(wp, gust, fbp, t, rpos, wind, tmp3)
     for k in range(3):
         vrel[k] = wind[k] - vj[n, k] - tmp[k]
-    vair = w.vair
+    vair = w.vec[V_VAIR]
     _mtv(cd_, vrel, vair)  # air velocity relative to the drogue, body axes
     a6 = w.aero6
     for k in range(3):
@@ -367,7 +408,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     for k in range(6):
         diag[D_AERO + k] = a6[k]
     # ---- joint: merge (locked) or friction couple (free) ----
-    wrel = w.wrel
+    wrel = w.vec[V_WREL]
     for k in range(3):
         wrel[k] = om[n, k] - om[n - 1, k]
         diag[D_WREL + k] = wrel[k] if locked == 0 else 0.0
@@ -376,10 +417,10 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         nbod = n
         dl = d[last]
         # composite about the last link's upper joint (parallel-axis shift by d)
-        Dm = w.dm_l
-        Sm = w.sm_d
-        DSm = w.dsm
-        SDm = w.sdm
+        Dm = w.mat[M_DM_L]
+        Sm = w.mat[M_SM_D]
+        DSm = w.mat[M_DSM]
+        SDm = w.mat[M_SDM]
         _skew(dl, Dm)
         _skew(sd, Sm)
         _mm(Dm, Sm, DSm)
@@ -396,7 +437,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         mb[last] += md
     else:
         nbod = n + 1
-        mfr = w.mfr
+        mfr = w.vec[V_MFR]
         if fric_kind == FRIC_VISCOUS:
             for k in range(3):
                 mfr[k] = -pp[P_BF] * wrel[k]
@@ -439,12 +480,12 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
             for k in range(3):
                 for b in range(3):
                     Si[k, b] = 1.0 if k == b else 0.0
-        Dm = w.dm
-        DA = w.da
-        G = w.gm
-        Mf = w.mf
-        Mk = w.mk
-        X = w.xm
+        Dm = w.mat[M_DM]
+        DA = w.mat[M_DA]
+        G = w.mat[M_GM]
+        Mf = w.mat[M_MF]
+        Mk = w.mat[M_MK]
+        X = w.mat[M_XM]
         _skew(di, Dm)
         _mm(Dm, Ac, DA)
         # G = [s x] + D A
@@ -459,7 +500,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         _mv(Ac, kap[i], tmp)
         for k in range(3):
             tmp[k] += bc[k]
-        hv = w.hv
+        hv = w.vec[V_HV]
         _mv(Dm, tmp, hv)
         _mv(JP[i], wi, tmp)
         _cross(wi, tmp, tmp2)
@@ -521,7 +562,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     acc[0, 0] = 0.0
     acc[0, 1] = 0.0
     acc[0, 2] = 0.0
-    wd = w.wd
+    wd = w.vec[V_WD]
     for i in range(nbod):
         kdof = 2 if i < n else 3
         pv = acc[i]
@@ -561,8 +602,8 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
             xdot[iwd + k] = tmp[k]
         # holding moment on the drogue: J al + w x J w + s x p_J - T_d
         wl = om[n - 1]
-        wjw = w.wjw
-        sxp = w.sxp
+        wjw = w.vec[V_WJW]
+        sxp = w.vec[V_SXP]
         _mv(jd, al, tmp)
         _mv(jd, wl, tmp2)
         _cross(wl, tmp2, wjw)
@@ -577,9 +618,9 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         for k in range(3):
             xdot[iwd + k] = tmp[k]
     # joint force on the drogue: m_d p_J + alpha x s + w x (w x s) - F_d
-    axs = w.axs
-    wxs = w.wxs
-    wwxs = w.wwxs
+    axs = w.vec[V_AXS]
+    wxs = w.vec[V_WXS]
+    wwxs = w.vec[V_WWXS]
     _cross(al_, sd, axs)
     _cross(wl, sd, wxs)
     _cross(wl, wxs, wwxs)

@@ -38,6 +38,12 @@ from .chain import Work, dcm_into, mechanical_energy, rhs_kernel
 from .friction import MODE_SLIP, MODE_STICK, breakaway, rate_reversed, restick_check, slip_direction
 from .plant import PackedPlant
 from .records import (
+    ControllerInputs,
+    PlantArrays,
+    RunRecords,
+    RunSettings,
+    SensorInputs,
+    WorkArrays,
     make_controller_inputs,
     make_run_records,
     make_run_settings,
@@ -395,6 +401,38 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
     return irec
 
 
+# ---- calls from Python ------------------------------------------------------------------
+# numba's dispatcher types a plain tuple of arrays in C (fingerprint) but a namedtuple through
+# its Python typeof: about 8 us more per call with the work record, which a Python-side loop
+# (dynamics.loop, control.bound, linearisations) pays at every call. The Python callers
+# therefore hand the records over as plain tuples and these entry points rebuild the named
+# records inside numba (no copy: the same arrays).
+@nb.njit(cache=True)
+def _rhs_entry(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
+    rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, PlantArrays(*plant), WorkArrays(*w),
+               xdot)
+
+
+@nb.njit(cache=True)
+def _run_entry(x, run, ctrl, sens, plant, w, out):
+    return run_kernel(x, RunSettings(*run), ControllerInputs(*ctrl), SensorInputs(*sens),
+                      PlantArrays(*plant), WorkArrays(*w), RunRecords(*out))
+
+
+def call_rhs(t: float, x: np.ndarray, u_cmd: np.ndarray, locked: int, fric_kind: int,
+             e_slip: np.ndarray, plant: PlantArrays, w: WorkArrays, xdot: np.ndarray) -> None:
+    """:func:`chain.rhs_kernel` from Python (the records passed as plain tuples)."""
+    _rhs_entry(t, x, u_cmd, locked, fric_kind, e_slip, tuple(plant), tuple(w), xdot)
+
+
+def call_run_kernel(x: np.ndarray, run: RunSettings, ctrl: ControllerInputs,
+                    sens: SensorInputs, plant: PlantArrays, w: WorkArrays,
+                    out: RunRecords) -> int:
+    """:func:`run_kernel` from Python (the records passed as plain tuples)."""
+    return _run_entry(x, tuple(run), tuple(ctrl), tuple(sens), tuple(plant), tuple(w),
+                      tuple(out))
+
+
 @dataclass(frozen=True)
 class ControllerSpec:
     """Sampled state feedback ``u_cmd = u_trim - K z`` (docs/interfaces.md).
@@ -537,7 +575,7 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
     out = make_run_records(n_steps // rec + 2, lay.size)
     w = (work or Work(plant.n_links)).record
     mode0 = MODE_STICK if stick_at_start else MODE_SLIP
-    nr = run_kernel(x, make_run_settings(t0_s, dt, n_steps, mode0, ke_max_J, rec),
+    nr = call_run_kernel(x, make_run_settings(t0_s, dt, n_steps, mode0, ke_max_J, rec),
                     make_controller_inputs(u_open, K, ctrl_on, n_ctrl, u_trim, r_ref,
                                            alpha_ref, c_lim),
                     make_sensor_inputs(sens), plant.arrays, w, out)
@@ -572,8 +610,7 @@ def state_derivative(plant: PackedPlant, t: float, x, u_cmd_deg=None, joint: str
     e = np.asarray(slip_direction_ned, float).reshape(3)
     w = Work(plant.n_links)
     xdot = np.zeros_like(x)
-    rhs_kernel(float(t), x, np.ascontiguousarray(u), locked, fk, e, plant.arrays, w.record,
-               xdot)
+    call_rhs(float(t), x, np.ascontiguousarray(u), locked, fk, e, plant.arrays, w.record, xdot)
     return xdot, w.diag.copy()
 
 

@@ -27,9 +27,16 @@ from ..errors import DivergenceError, InputError, check_positive
 from ..paper import SIM_DT_S
 from ..protocols import ControllerContext, Measurement
 from . import chain
-from .chain import Work, rhs_kernel
+from .chain import Work
 from .friction import MODE_SLIP, MODE_STICK
-from .integrate import RawRun, divergence_message, kinetic_energy_limit, sensors_off_arrays
+from .integrate import (
+    RawRun,
+    call_rhs,
+    call_run_kernel,
+    divergence_message,
+    kinetic_energy_limit,
+    sensors_off_arrays,
+)
 from .plant import PackedPlant
 from .records import (
     DiagView,
@@ -48,8 +55,8 @@ def measure(plant: PackedPlant, x: np.ndarray, t_s: float, u_cmd_deg: np.ndarray
     w = work if work is not None else Work(plant.n_links).record
     lay = plant.layout
     xdot = np.zeros(lay.size)
-    rhs_kernel(float(t_s), x, np.ascontiguousarray(u_cmd_deg, dtype=float), 0,
-               chain.FRIC_NONE, np.zeros(3), plant.arrays, w, xdot)
+    call_rhs(float(t_s), x, np.ascontiguousarray(u_cmd_deg, dtype=float), 0,
+             chain.FRIC_NONE, np.zeros(3), plant.arrays, w, xdot)
     d = DiagView(w.diag)
     rj = d.joint_ned_m.copy()
     return Measurement(
@@ -100,8 +107,6 @@ def run_with_controller(plant: PackedPlant, x0: np.ndarray, duration_s: float,
     -------
     RawRun, as :func:`paradrogue.dynamics.integrate.run` (``z_ctrl`` None).
     """
-    from .integrate import run_kernel
-
     dt = check_positive("run.dt_s", dt_s, "s")
     dur = check_positive("run.duration_s", duration_s, "s")
     n_steps = int(round(dur / dt))
@@ -160,7 +165,7 @@ def run_with_controller(plant: PackedPlant, x0: np.ndarray, duration_s: float,
         meas = measure(plant, x, t_k, u_cmd, ref, w)
         u_cmd = _command(controller, t_k, meas, u_min, u_max)
         n_here = min(n_ctrl, n_steps - step0)
-        nr = run_kernel(x, make_run_settings(t_k, dt, n_here, mode, ke_max_J, rec_k),
+        nr = call_run_kernel(x, make_run_settings(t_k, dt, n_here, mode, ke_max_J, rec_k),
                         make_controller_inputs(u_cmd, K0, 0, 1, u_cmd, zeros3, 0.0, c_lim),
                         sens, arrays, w, seg)
         if status[0] != 0:

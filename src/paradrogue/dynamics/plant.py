@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -110,7 +111,7 @@ class PackedPlant:
     def state_names(self) -> tuple[str, ...]:
         return self.layout.state_names
 
-    @property
+    @cached_property
     def arrays(self) -> PlantArrays:
         """The kernels' argument record: (pp, ap, c0, cu, calpha, cbeta, ug, ag, bg, tbase,
         tdelta, wp, gust, fbp) by name (``records.PLANT_ARRAY_FIELDS``)."""

@@ -66,9 +66,12 @@ class FieldLayout:
             raise KeyError(f"{self.title} has no field {name!r} (fields: "
                            + ", ".join(self.names()) + ")")
         a = np.asarray(arr)
-        if not self.shape[name]:
+        shape = self.shape[name]
+        if not shape:
             return a[..., self.offset[name]]
-        return a[..., self.slice(name)].reshape(a.shape[:-1] + self.shape[name])
+        if len(shape) == 1:
+            return a[..., self.slice(name)]
+        return a[..., self.slice(name)].reshape(a.shape[:-1] + shape)
 
     def set(self, arr: np.ndarray, name: str, value) -> None:
         """Write field ``name`` of the flat vector(s) ``arr`` in place."""
@@ -201,8 +204,54 @@ PLANT_ARRAY_FIELDS = (
 PlantArrays = _record("PlantArrays", PLANT_ARRAY_FIELDS,
                       "The packed plant as the kernels take it (``PackedPlant.arrays``).")
 
+# the fixed-size intermediates of rhs_kernel, one row (slab) each: no row is reused for
+# another quantity (tmp, tmp2, tmp3 are the only generic scratch). They live in two blocks
+# rather than one array each because every array of a record passed from Python costs numba's
+# dispatcher a type check per call (about 0.25 us per array: 37 more arrays made a Python-side
+# controller's segment calls 25 % slower); the kernels name them by generated row constants
+# (chain.V_*, chain.M_*).
+WORK_VECTORS = (
+    ("tmp", "scratch vector (each use overwrites it)"),
+    ("tmp2", "second scratch vector"),
+    ("tmp3", "scratch of the wind functions"),
+    ("ax", "link axis (body x), NED"),
+    ("rpt", "hose aero point / drogue aero reference point from the joint, NED [m]"),
+    ("rpos", "the same point's position, NED [m]"),
+    ("wind", "wind at that point, NED [m/s]"),
+    ("vrel", "air velocity relative to that point, NED [m/s]"),
+    ("fpt", "hose segment aero force, NED [N]"),
+    ("sd", "drogue first moment about the joint, NED [kg m]"),
+    ("fd", "drogue applied force, NED [N]"),
+    ("td", "drogue applied moment about the joint, NED [N m]"),
+    ("vair", "air velocity relative to the drogue, body [m/s]"),
+    ("wrel", "drogue rate relative to the last link, NED [rad/s]"),
+    ("mfr", "friction couple on the drogue, NED [N m]"),
+    ("hv", "h of the backward pass"),
+    ("wd", "joint-space rate derivative of the forward pass"),
+    ("wjw", "w x J w of the stuck drogue"),
+    ("sxp", "s x p_J of the stuck drogue"),
+    ("axs", "alpha x s of the drogue"),
+    ("wxs", "w x s of the drogue"),
+    ("wwxs", "w x (w x s) of the drogue"),
+)
+WORK_MATRICES = (
+    ("jd_b", "drogue inertia about the joint, body"),
+    ("cjd", "C_d J_d (body)"),
+    ("jd", "drogue inertia about the joint, NED"),
+    ("dm_l", "[d x] of the last link (stuck merge)"),
+    ("sm_d", "[s_d x] (stuck merge)"),
+    ("dsm", "[d x][s_d x] (stuck merge)"),
+    ("sdm", "[s_d x][d x] (stuck merge)"),
+    ("dm", "[d x] of the backward pass"),
+    ("da", "[d x] A_c"),
+    ("gm", "G = [s x] + [d x] A_c"),
+    ("mf", "J_P - [d x] A_c [d x]"),
+    ("mk", "S^T (J_P - [d x] A_c [d x]) S (k x k block)"),
+    ("xm", "M^-1 S^T G (k x 3 block)"),
+)
+
 # work arrays of rhs_kernel: (name, shape, description); shape entries "b" = bodies (n + 1),
-# "b1" = n + 2; every array has one use (no slot is reused for another quantity)
+# "b1" = n + 2, "V" / "M" the number of WORK_VECTORS / WORK_MATRICES
 WORK_FIELDS = (
     ("C", ("b", 3, 3), "body -> NED rotation of each body"),
     ("om", ("b", 3), "angular velocity, NED [rad/s]"),
@@ -223,42 +272,9 @@ WORK_FIELDS = (
     ("kap", ("b", 3), "kappa = w x (w x d)"),
     ("acc", ("b1", 3), "joint accelerations p"),
     ("alp", ("b", 3), "angular accelerations, NED"),
-    ("tmp", (3,), "scratch vector (each use overwrites it)"),
-    ("tmp2", (3,), "second scratch vector"),
-    ("tmp3", (3,), "scratch of the wind functions"),
-    ("ax", (3,), "link axis (body x), NED"),
-    ("rpt", (3,), "hose aero point / drogue aero reference point from the joint, NED [m]"),
-    ("rpos", (3,), "the same point's position, NED [m]"),
-    ("wind", (3,), "wind at that point, NED [m/s]"),
-    ("vrel", (3,), "air velocity relative to that point, NED [m/s]"),
-    ("fpt", (3,), "hose segment aero force, NED [N]"),
-    ("sd", (3,), "drogue first moment about the joint, NED [kg m]"),
-    ("fd", (3,), "drogue applied force, NED [N]"),
-    ("td", (3,), "drogue applied moment about the joint, NED [N m]"),
-    ("vair", (3,), "air velocity relative to the drogue, body [m/s]"),
-    ("wrel", (3,), "drogue rate relative to the last link, NED [rad/s]"),
-    ("mfr", (3,), "friction couple on the drogue, NED [N m]"),
-    ("hv", (3,), "h of the backward pass"),
-    ("wd", (3,), "joint-space rate derivative of the forward pass"),
-    ("wjw", (3,), "w x J w of the stuck drogue"),
-    ("sxp", (3,), "s x p_J of the stuck drogue"),
-    ("axs", (3,), "alpha x s of the drogue"),
-    ("wxs", (3,), "w x s of the drogue"),
-    ("wwxs", (3,), "w x (w x s) of the drogue"),
+    ("vec", ("V", 3), "3-vector intermediates, one row per use (WORK_VECTORS)"),
+    ("mat", ("M", 3, 3), "3x3 intermediates, one slab per use (WORK_MATRICES)"),
     ("aero6", (6,), "drogue aero force and moment, body"),
-    ("jd_b", (3, 3), "drogue inertia about the joint, body"),
-    ("cjd", (3, 3), "C_d J_d (body)"),
-    ("jd", (3, 3), "drogue inertia about the joint, NED"),
-    ("dm_l", (3, 3), "[d x] of the last link (stuck merge)"),
-    ("sm_d", (3, 3), "[s_d x] (stuck merge)"),
-    ("dsm", (3, 3), "[d x][s_d x] (stuck merge)"),
-    ("sdm", (3, 3), "[s_d x][d x] (stuck merge)"),
-    ("dm", (3, 3), "[d x] of the backward pass"),
-    ("da", (3, 3), "[d x] A_c"),
-    ("gm", (3, 3), "G = [s x] + [d x] A_c"),
-    ("mf", (3, 3), "J_P - [d x] A_c [d x]"),
-    ("mk", (3, 3), "S^T (J_P - [d x] A_c [d x]) S (k x k block)"),
-    ("xm", (3, 3), "M^-1 S^T G (k x 3 block)"),
     ("diag", ("D",), "diagnostics, DIAG layout"),
 )
 WorkArrays = _record("WorkArrays", tuple((f[0], f[2]) for f in WORK_FIELDS),
@@ -267,7 +283,8 @@ WorkArrays = _record("WorkArrays", tuple((f[0], f[2]) for f in WORK_FIELDS),
 
 def make_work(n_links: int) -> WorkArrays:
     """Zeroed work arrays for ``n_links`` links."""
-    dims = {"b": n_links + 1, "b1": n_links + 2, "D": DIAG.size}
+    dims = {"b": n_links + 1, "b1": n_links + 2, "D": DIAG.size, "V": len(WORK_VECTORS),
+            "M": len(WORK_MATRICES)}
     return WorkArrays(*(np.zeros(tuple(dims.get(s, s) for s in shape))
                         for _, shape, _ in WORK_FIELDS))
 
