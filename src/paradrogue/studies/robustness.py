@@ -15,9 +15,10 @@ and is analysed here:
   magnitude. The shipped campaigns draw independent uniforms, so each rank correlation is
   the monotone part of that parameter's effect with the others averaged out.
 
-Two campaigns ship under ``paradrogue/campaign/examples/``: ``bandwidth-25-robustness.toml``
+Campaigns ship under ``paradrogue/campaign/examples/``: ``bandwidth-25-robustness.toml``
 (lag-aware LQR, actuator mismatch matters) and ``worst-case-plant-uncertainty.toml`` (the
-paper's worst case and LQR).
+paper's worst case and LQR), and the same two (same draws) flown by the constraint-aware MPC
+(``-mpc``) and by the fast compiled option lqr-ff (``-lqr-ff``).
 """
 
 from __future__ import annotations
@@ -31,12 +32,15 @@ import numpy as np
 from ..errors import InputError
 
 EXAMPLES_DIR = Path(__file__).resolve().parents[1] / "campaign" / "examples"
-DEFAULT_CAMPAIGNS = ("bandwidth-25-robustness.toml", "worst-case-plant-uncertainty.toml")
+DEFAULT_CAMPAIGNS = ("bandwidth-25-robustness.toml", "worst-case-plant-uncertainty.toml",
+                     "bandwidth-25-robustness-mpc.toml", "worst-case-plant-uncertainty-mpc.toml",
+                     "bandwidth-25-robustness-lqr-ff.toml",
+                     "worst-case-plant-uncertainty-lqr-ff.toml")
 METRIC = "max_error_after_5s_m"
 
 
 def default_campaign_paths() -> list[Path]:
-    """The two shipped robustness campaigns."""
+    """The shipped robustness campaigns (paper LQR, MPC, lqr-ff)."""
     return [EXAMPLES_DIR / name for name in DEFAULT_CAMPAIGNS]
 
 
