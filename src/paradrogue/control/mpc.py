@@ -277,8 +277,8 @@ class MpcController:
 
     def __init__(self, model: HoseLinearModel, horizon_s: float = 2.0, preview_s: float = 0.0,
                  period_s: float = 0.1, weights: MpcWeights | None = None,
-                 gust: GustInputModel | None = None, osqp_settings: dict | None = None
-                 ) -> None:
+                 gust: GustInputModel | None = None, osqp_settings: dict | None = None,
+                 rate_model: str = "move", gust_time_s: tuple | None = None) -> None:
         self.period_s = check_positive("controller.period_s", period_s, "s")
         hs = float(horizon_s)
         if not (math.isfinite(hs) and MIN_HORIZON_S - 1e-9 <= hs <= MAX_HORIZON_S):
@@ -293,6 +293,10 @@ class MpcController:
             raise InputError("controller.preview_s", preview_s,
                              f"must be within 0..horizon_s = {hs} s")
         self.horizon_s, self.preview_s = hs, ps
+        if rate_model not in ("lag", "move"):
+            raise InputError("controller.rate_model", rate_model, "must be 'lag' or 'move'")
+        self.rate_model = rate_model
+        self.gust_time_s = None if gust_time_s is None else tuple(float(v) for v in gust_time_s)
         self.model = model
         self.weights = MpcWeights() if weights is None else weights
         self.gust = gust if gust is not None else linearise_gust_at_drogue(
@@ -323,7 +327,7 @@ class MpcController:
             import osqp
 
             pred = prediction_model(self.model, self.gust, self.period_s, tau_s)
-            lead = tau_s * rate if tau_s > 0.0 and math.isfinite(rate) else None
+            lead = self.lead_limit_deg(tau_s, rate)
             u0 = float(self.u0[0])  # equal struts (reset checks)
             qp = build_qp(pred, self.weights, self.n_steps,
                           (travel[0] - u0, travel[1] - u0), lead)
@@ -332,6 +336,14 @@ class MpcController:
                          **self.osqp_settings)
             self._cache[key] = (pred, qp, solver)
         return self._cache[key]
+
+    def lead_limit_deg(self, tau_s: float, rate: float) -> float | None:
+        """The bound on the model's lead |u_cmd - u_act| [deg] (None: no rate rows)."""
+        if not (tau_s > 0.0 and math.isfinite(rate)):
+            return None
+        if self.rate_model == "lag":
+            return tau_s * rate
+        return rate * self.period_s / (-math.expm1(-self.period_s / tau_s))
 
     def reset(self, ctx: ControllerContext) -> None:
         """Build (or reuse) the QP for the context's actuators and travel; clear the state."""
@@ -352,6 +364,7 @@ class MpcController:
         self._frozen = sc is not None and getattr(sc.turbulence, "mode", "uniform") == "frozen"
         self._d = np.zeros(2)
         self._last = None  # (x, du_cmd, g) of the previous sample
+        self._u_model_prev = None  # rate_model "move": the model's command of the last step
         self._plan = None
         self.solve_times_s = []
         self.n_fallback = self.n_inaccurate = self.n_clipped = 0
@@ -427,7 +440,8 @@ class MpcController:
         pred, qp = self.pred, self.qp
         N, n, m = qp.N, qp.n, qp.m
         x = self.state_of(meas)
-        du_prev = np.asarray(meas.u_cmd_prev_deg, float) - self.u0
+        du_prev = np.asarray(meas.u_cmd_prev_deg if self._u_model_prev is None
+                             else self._u_model_prev, float) - self.u0
         if self._last is not None:  # disturbance observer on the one-step residual
             x1, du1, g1 = self._last
             res = x - (pred.Ad @ x1 + pred.Bd @ du1 + pred.Gd @ g1 + pred.Ed @ self._d)
@@ -471,7 +485,35 @@ class MpcController:
                 du = self.unconstrained_move(x, du_prev, w_c[0])
         u = self._enforce(du + self.u0, meas)
         self._last = (x, u - self.u0, g[0])
+        if self.rate_model == "move" and self.pred.lagged and math.isfinite(self._rate):
+            self._u_model_prev = u
+            return self._command_of_move(u, meas)
         return u
+
+    def _command_of_move(self, u_model: np.ndarray, meas: Measurement) -> np.ndarray:
+        """``rate_model = "move"``: the command whose one-period response of the
+        rate-limited lag (Eq. 22) is the model's move ``lead (1 - exp(-T / tau))``.
+
+        With u_cmd held over T and a lead L = u_cmd - u_act, the actuator moves
+        ``L (1 - exp(-T/tau))`` if |L| <= tau R (never rate-limited), else it runs at R for
+        t1 = |L| / R - tau and then lags: ``R t1 + tau R (1 - exp(-(T - t1)/tau))``, up to
+        R T at |L| = R (tau + T). The inverse is exact in the linear range and found by
+        bisection on t1 beyond it."""
+        T, tau, R = self.period_s, self._tau, self._rate
+        a = np.asarray(meas.actuator_deg, float)
+        g = -math.expm1(-T / tau)
+        move = (u_model - a) * g
+        mag = np.minimum(np.abs(move), R * T)
+        lead = mag / g
+        big = mag > tau * R * g
+        if np.any(big):
+            lo, hi = np.zeros(4), np.full(4, T)
+            for _ in range(40):
+                t1 = 0.5 * (lo + hi)
+                f = R * t1 + tau * R * (-np.expm1(-(T - t1) / tau))
+                lo, hi = np.where(f < mag, t1, lo), np.where(f < mag, hi, t1)
+            lead = np.where(big, R * (0.5 * (lo + hi) + tau), lead)
+        return np.clip(a + np.sign(move) * lead, self._travel[0], self._travel[1])
 
     @staticmethod
     def _shift(v: np.ndarray, starts: list[int], sizes: list[int]) -> np.ndarray:
@@ -490,7 +532,7 @@ class MpcController:
         hi = np.full(4, self._travel[1])
         if self.pred.lagged and math.isfinite(self._rate):
             a = np.asarray(meas.actuator_deg, float)
-            lead = self._tau * self._rate
+            lead = self.lead_limit_deg(self._tau, self._rate)
             lo, hi = np.maximum(lo, a - lead), np.minimum(hi, a + lead)
         uc = np.clip(u, lo, hi)
         if np.any(np.abs(uc - u) > 1e-3):
