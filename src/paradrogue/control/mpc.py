@@ -72,12 +72,15 @@ class MpcWeights:
     velocity_mps: float = 0.25
     input_deg: float = TRAVEL_BELOW_HOLE9_DEG
     move_deg: float = TRAVEL_BELOW_HOLE9_DEG
-    disturbance_time_s: float = 0.3
+    disturbance_time_s: float = 0.0  # 0: deadbeat (the zero-noise Kalman gain, docstring)
 
     def __post_init__(self) -> None:
-        for name in ("position_m", "velocity_mps", "input_deg", "move_deg",
-                     "disturbance_time_s"):
+        for name in ("position_m", "velocity_mps", "input_deg", "move_deg"):
             check_positive(f"MpcWeights.{name}", getattr(self, name))
+        td = float(self.disturbance_time_s)
+        if not (math.isfinite(td) and td >= 0.0):
+            raise InputError("MpcWeights.disturbance_time_s", self.disturbance_time_s,
+                             "must be >= 0 s (0: deadbeat)")
 
 
 @dataclass(frozen=True)
@@ -378,7 +381,8 @@ class MpcController:
                                                                  self.qp.A.shape[0] >
                                                                  (N + 1) * n + N * m else 1]
         self._row_sizes = [n, m, m][: len(self._row_blocks) + 1]
-        self._L = 1.0 - math.exp(-self.period_s / self.weights.disturbance_time_s)
+        td = self.weights.disturbance_time_s
+        self._L = 1.0 if td == 0.0 else -math.expm1(-self.period_s / td)
         self._Ed_pinv = np.linalg.pinv(self.pred.Ed)
 
     # ------------------------------------------------------------ pieces
@@ -418,6 +422,11 @@ class MpcController:
         N, T = self.n_steps, self.period_s
         g_now = self.gust_from_air_data(meas, x)
         g = np.tile(g_now, (N, 1))
+        if self.gust_time_s is not None:  # Dryden transverse autocorrelation, from g now
+            s = (np.arange(N) + 0.5) * T
+            for i in (1, 2):
+                tc = self.gust_time_s[i]
+                g[:, i] *= (1.0 - s / (2.0 * tc)) * np.exp(-s / tc)
         if self.preview_s > 0.0:
             s = np.minimum((np.arange(N) + 0.5) * T, self.preview_s)
             rn = float(meas.joint_ned_m[0])
