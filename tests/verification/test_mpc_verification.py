@@ -4,7 +4,12 @@
   optimum of the same finite-horizon problem (KKT solve, 1e-4 deg) and equals the
   infinite-horizon LQR's (DARE) move (the terminal cost makes them one problem);
 - in closed loop on the nonlinear plant it never violates a hard constraint: the travel and,
-  with lagged actuators, |u_cmd - u_act| <= tau * rate_max (+ 1e-6 deg) at every sample;
+  with lagged actuators, the lead |u_cmd - u_act| within what the rate-limited lag can use
+  in one period, rate_max (tau + T) (``rate_model = "move"``, the default), or within
+  tau * rate_max (``"lag"``), + 1e-6 deg, at every sample;
+- ``rate_model = "move"``: the command's one-period response of the rate-limited lag
+  (Eq. 22 integrated finely) is the model's move, to 1e-6 deg, inside and beyond the lag's
+  linear range, and saturates at rate_max T;
 - the gust estimate from alpha/beta (no receiver) matches the gust record at the drogue;
 - with the travel limits removed the worst case stays bounded (max error after 5 s below
   0.15 m, what the travel-free hose LQR leaves on seed 1, 0.156 m; before the slip guard of
@@ -92,11 +97,16 @@ def _sample_rows(res, period_s=0.1):
     return np.flatnonzero(np.abs(t / period_s - np.round(t / period_s)) < 1e-9)
 
 
-@pytest.mark.parametrize("name,seed", [("bandwidth-10", 2), ("worst-case", 3)])
-def test_closed_loop_never_violates_a_constraint(name, seed):
+@pytest.mark.parametrize("name,seed,rate_model", [("bandwidth-10", 2, "move"),
+                                                  ("bandwidth-10", 2, "lag"),
+                                                  ("worst-case", 3, "move")])
+def test_closed_loop_never_violates_a_constraint(name, seed, rate_model):
     sc = resolve_scenario(name).with_changes({"controller": {"design": "mpc"},
                                               "run": {"duration_s": 10.0}})
-    prep = prepare(sc, seed)
+    base = mpc_controller_for(sc)
+    ctl0 = MpcController(base.model, base.horizon_s, base.preview_s, base.period_s,
+                         base.weights, base.gust, rate_model=rate_model)
+    prep = prepare(sc, seed, controller=ctl0)
     res, _ = simulate_prepared(prep)
     ctl = prep.py_controller
     lo, hi = 23.0, 50.03
@@ -106,12 +116,39 @@ def test_closed_loop_never_violates_a_constraint(name, seed):
     assert ucmd.min() >= lo - 1e-6 - 0.005 and ucmd.max() <= hi + 0.005  # Table 1, 2 dp
     assert np.all(ucmd >= ctl._travel[0] - 1e-9) and np.all(ucmd <= ctl._travel[1] + 1e-9)
     if ctl.pred.lagged:
-        lead = ctl._tau * ctl._rate
+        lead = ctl._tau * ctl._rate if rate_model == "lag" else \
+            ctl._rate * (ctl._tau + ctl.period_s)
         assert np.abs(ucmd - uact).max() <= lead + 1e-6
         assert res.metrics["max_actuator_rate_deg_s"] <= ctl._rate * (1 + 1e-6)
     assert ctl.n_fallback == 0
     # the solver itself meets them (the final clip moves at most a solver tolerance)
     assert ctl.n_clipped <= len(ctl.solve_times_s)
+
+
+def _lag_move(a, u, tau, rate, T=0.1, n=20000):
+    """One period of Eq. 22 (held command), integrated with n explicit steps."""
+    h = T / n
+    for _ in range(n):
+        a = a + h * np.clip((u - a) / tau, -rate, rate)
+    return a
+
+
+def test_move_model_command_reproduces_the_planned_move():
+    sc = resolve_scenario("bandwidth-10").with_changes({"controller": {"design": "mpc"}})
+    ctl = mpc_controller_for(sc)
+    tau, rate = 0.227, 10.0
+    ctl.reset(_context(ctl, tau, rate))
+    a = ctl.u0 + np.array([0.0, 1.0, -2.0, 0.5])
+    g = -math.expm1(-0.1 / tau)
+    # model leads: linear range, beyond it, at the model's bound (move = rate T)
+    lead_m = np.array([0.5 * tau * rate, 1.2 * tau * rate, -2.6, -ctl.lead_limit_deg(tau, rate)])
+    meas = Measurement(0.0, np.zeros(3), np.zeros(3), 0.0, 0.0, np.zeros(3), a, a, np.zeros(3))
+    u = ctl._command_of_move(a + lead_m, meas)
+    moved = _lag_move(a, u, tau, rate) - a
+    target = np.sign(lead_m) * np.minimum(np.abs(lead_m) * g, rate * 0.1)
+    assert np.allclose(moved, target, atol=1e-5)  # explicit Euler, 2e4 steps: ~1e-6 deg
+    assert abs(u[3] - a[3]) == pytest.approx(rate * (tau + 0.1), rel=1e-6)
+    assert np.allclose(u[:1] - a[:1], lead_m[:1], atol=1e-12)  # linear range: unchanged
 
 
 def test_air_data_gust_estimate_matches_the_record():
