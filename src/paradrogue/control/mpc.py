@@ -15,9 +15,13 @@ period T (0.1 s), with
   struts), held over the horizon; with ``preview_s`` = p > 0 the record of the next p s
   (``ctx.extras["gust_series"]``) adds the gust's change (and its north component);
 - an offset-free input disturbance ``d`` (2, m/s^2 on the joint acceleration), estimated
-  from the one-step prediction residual of the measured joint state by a first-order
-  observer of time constant ``MpcWeights.disturbance_time_s`` (it takes up the north gust,
-  the forebody's flow beyond the alpha/beta estimate and the model's nonlinearity).
+  from the one-step prediction residual of the measured joint state (it takes up the north
+  gust, the forebody's flow beyond the alpha/beta estimate and the model's nonlinearity).
+  Default deadbeat (``MpcWeights.disturbance_time_s = 0``, gain 1): the MPC measures the
+  joint state, actuators and air data exactly (no sensor models with a Python controller),
+  and for a random-walk ``d`` seen without measurement noise the steady-state Kalman gain
+  is the full correction; ``disturbance_time_s`` > 0 gives a first-order filter of that
+  time constant instead.
 
 Decision variables: the predicted states and the commands ``u_cmd`` of N = horizon / T steps.
 Cost (Bryson: 1 / allowed^2), relative to the steady-state target (x_ss, u_ss) of the
@@ -31,9 +35,21 @@ predicted disturbance (``y = [r, 0]``, the minimum-norm strut setting):
   as input, so that without active constraints the first move is the infinite-horizon LQR's.
 
 Hard constraints at every predicted step: travel ``lo <= u_cmd <= hi`` (``ctx.travel_deg``)
-and, for lagged actuators, ``|u_cmd - u_act| <= tau * rate_max``: the lag's rate
-``(u_cmd - u_act) / tau`` is largest at the start of a hold and decays, so it never exceeds
-the rate limit. The QP (OSQP, sparse) is built once per actuator setting; each step only
+and, for lagged actuators, a bound on the model's lead ``|u_cmd - u_act|`` by
+``rate_model``:
+
+- ``"move"`` (default): the exact reach of the rate-limited lag (Eq. 22) in one period.
+  With u_cmd held over T the actuator moves at most rate_max T; the linear lag moves
+  ``lead (1 - exp(-T/tau))``, so the model's lead is bounded by
+  ``rate_max T / (1 - exp(-T/tau))`` and the command sent is the one whose rate-limited
+  one-period response is the model's move (``_command_of_move``: identical inside the lag's
+  linear range |lead| <= tau rate_max, larger beyond it, up to rate_max (tau + T)). The
+  sampled actuator positions are then predicted exactly; only the shape within a period
+  (a ramp, then the lag) differs from the model's exponential.
+- ``"lag"``: ``|u_cmd - u_act| <= tau * rate_max`` (the lag's rate ``(u_cmd - u_act) / tau``
+  is largest at the start of a hold, so the plant's rate limit never acts; but the actuator
+  then moves only ``tau rate_max (1 - exp(-T/tau))`` per period, 45-81 % of rate_max T at
+  50-10 deg/s). The QP (OSQP, sparse) is built once per actuator setting; each step only
 updates q, l, u and warm-starts. A failed solve falls back to the previous plan's next move
 (or, without a plan, the clipped unconstrained LQR move) and is counted (``n_fallback``).
 """
@@ -182,7 +198,8 @@ class MpcQp:
 def build_qp(pred: PredictionModel, weights: MpcWeights, n_steps: int,
              travel_dev_deg: tuple[float, float], lead_max_deg: float | None) -> MpcQp:
     """The QP matrices (module docstring); ``travel_dev_deg`` the travel relative to the
-    model's trim, ``lead_max_deg`` = tau * rate_max (None: ideal actuators, no rate rows)."""
+    model's trim, ``lead_max_deg`` the bound on the model's lead (``MpcController.
+    lead_limit_deg``; None: ideal actuators, no rate rows)."""
     N, n, m = int(n_steps), pred.n, 4
     if N < 1:
         raise InputError("controller.horizon_s", N, "needs at least one step")
@@ -273,6 +290,12 @@ class MpcController:
         The gust input (default: ``gust_model.linearise_gust_at_drogue`` on the model).
     osqp_settings : dict, optional
         Overrides of ``OSQP_SETTINGS``.
+    rate_model : {"move", "lag"}
+        The lagged actuators' lead bound (module docstring).
+    gust_time_s : tuple of 3 float, optional
+        Correlation times L / V [s] (NED): if given, the air-data gust is predicted by the
+        Dryden transverse autocorrelation ``(1 - s / (2 t)) exp(-s / t)`` over the horizon
+        instead of held (measured, not the default: docs/closed_loop.md).
 
     Attributes (diagnostics, per run): ``solve_times_s``, ``iterations``, ``n_fallback``
     (failed solves), ``n_inaccurate``, ``n_clipped`` (``diagnostics()`` summarises them).
