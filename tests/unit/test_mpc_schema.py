@@ -90,3 +90,21 @@ def test_gust_input_structure(model_and_gust):
     assert np.all(gust.G[0:2] == 0.0)
     assert np.abs(gust.G[2:4, 1:3]).max() > 0.0
     assert abs(np.linalg.det(gust.C_g[:, 1:3])) > 1e-8
+
+
+def test_rate_model_and_observer_options(model_and_gust):
+    """rate_model: only "move" / "lag"; the lead bounds are rate_max T / (1 - exp(-T/tau))
+    and tau rate_max; disturbance_time_s = 0 is the deadbeat default, negative rejected."""
+    model, gust = model_and_gust
+    with pytest.raises(InputError) as e:
+        MpcController(model, gust=gust, rate_model="exact")
+    assert e.value.field == "controller.rate_model"
+    tau, rate = 0.227, 10.0
+    mv = MpcController(model, gust=gust).lead_limit_deg(tau, rate)
+    lg = MpcController(model, gust=gust, rate_model="lag").lead_limit_deg(tau, rate)
+    assert mv == pytest.approx(rate * 0.1 / (1.0 - np.exp(-0.1 / tau)))
+    assert lg == pytest.approx(tau * rate) and lg < mv < rate * (tau + 0.1)
+    assert MpcController(model, gust=gust).lead_limit_deg(0.0, np.inf) is None
+    assert MpcWeights().disturbance_time_s == 0.0
+    with pytest.raises(InputError):
+        MpcWeights(disturbance_time_s=-0.1)
