@@ -15,9 +15,13 @@ period T (0.1 s), with
   struts), held over the horizon; with ``preview_s`` = p > 0 the record of the next p s
   (``ctx.extras["gust_series"]``) adds the gust's change (and its north component);
 - an offset-free input disturbance ``d`` (2, m/s^2 on the joint acceleration), estimated
-  from the one-step prediction residual of the measured joint state by a first-order
-  observer of time constant ``MpcWeights.disturbance_time_s`` (it takes up the north gust,
-  the forebody's flow beyond the alpha/beta estimate and the model's nonlinearity).
+  from the one-step prediction residual of the measured joint state (it takes up the north
+  gust, the forebody's flow beyond the alpha/beta estimate and the model's nonlinearity).
+  Default deadbeat (``MpcWeights.disturbance_time_s = 0``, gain 1): the MPC measures the
+  joint state, actuators and air data exactly (no sensor models with a Python controller),
+  and for a random-walk ``d`` seen without measurement noise the steady-state Kalman gain
+  is the full correction; ``disturbance_time_s`` > 0 gives a first-order filter of that
+  time constant instead.
 
 Decision variables: the predicted states and the commands ``u_cmd`` of N = horizon / T steps.
 Cost (Bryson: 1 / allowed^2), relative to the steady-state target (x_ss, u_ss) of the
@@ -31,9 +35,21 @@ predicted disturbance (``y = [r, 0]``, the minimum-norm strut setting):
   as input, so that without active constraints the first move is the infinite-horizon LQR's.
 
 Hard constraints at every predicted step: travel ``lo <= u_cmd <= hi`` (``ctx.travel_deg``)
-and, for lagged actuators, ``|u_cmd - u_act| <= tau * rate_max``: the lag's rate
-``(u_cmd - u_act) / tau`` is largest at the start of a hold and decays, so it never exceeds
-the rate limit. The QP (OSQP, sparse) is built once per actuator setting; each step only
+and, for lagged actuators, a bound on the model's lead ``|u_cmd - u_act|`` by
+``rate_model``:
+
+- ``"move"`` (default): the exact reach of the rate-limited lag (Eq. 22) in one period.
+  With u_cmd held over T the actuator moves at most rate_max T; the linear lag moves
+  ``lead (1 - exp(-T/tau))``, so the model's lead is bounded by
+  ``rate_max T / (1 - exp(-T/tau))`` and the command sent is the one whose rate-limited
+  one-period response is the model's move (``_command_of_move``: identical inside the lag's
+  linear range |lead| <= tau rate_max, larger beyond it, up to rate_max (tau + T)). The
+  sampled actuator positions are then predicted exactly; only the shape within a period
+  (a ramp, then the lag) differs from the model's exponential.
+- ``"lag"``: ``|u_cmd - u_act| <= tau * rate_max`` (the lag's rate ``(u_cmd - u_act) / tau``
+  is largest at the start of a hold, so the plant's rate limit never acts; but the actuator
+  then moves only ``tau rate_max (1 - exp(-T/tau))`` per period, 45-81 % of rate_max T at
+  50-10 deg/s). The QP (OSQP, sparse) is built once per actuator setting; each step only
 updates q, l, u and warm-starts. A failed solve falls back to the previous plan's next move
 (or, without a plan, the clipped unconstrained LQR move) and is counted (``n_fallback``).
 """
@@ -72,12 +88,15 @@ class MpcWeights:
     velocity_mps: float = 0.25
     input_deg: float = TRAVEL_BELOW_HOLE9_DEG
     move_deg: float = TRAVEL_BELOW_HOLE9_DEG
-    disturbance_time_s: float = 0.3
+    disturbance_time_s: float = 0.0  # 0: deadbeat (the zero-noise Kalman gain, docstring)
 
     def __post_init__(self) -> None:
-        for name in ("position_m", "velocity_mps", "input_deg", "move_deg",
-                     "disturbance_time_s"):
+        for name in ("position_m", "velocity_mps", "input_deg", "move_deg"):
             check_positive(f"MpcWeights.{name}", getattr(self, name))
+        td = float(self.disturbance_time_s)
+        if not (math.isfinite(td) and td >= 0.0):
+            raise InputError("MpcWeights.disturbance_time_s", self.disturbance_time_s,
+                             "must be >= 0 s (0: deadbeat)")
 
 
 @dataclass(frozen=True)
@@ -179,7 +198,8 @@ class MpcQp:
 def build_qp(pred: PredictionModel, weights: MpcWeights, n_steps: int,
              travel_dev_deg: tuple[float, float], lead_max_deg: float | None) -> MpcQp:
     """The QP matrices (module docstring); ``travel_dev_deg`` the travel relative to the
-    model's trim, ``lead_max_deg`` = tau * rate_max (None: ideal actuators, no rate rows)."""
+    model's trim, ``lead_max_deg`` the bound on the model's lead (``MpcController.
+    lead_limit_deg``; None: ideal actuators, no rate rows)."""
     N, n, m = int(n_steps), pred.n, 4
     if N < 1:
         raise InputError("controller.horizon_s", N, "needs at least one step")
@@ -270,6 +290,12 @@ class MpcController:
         The gust input (default: ``gust_model.linearise_gust_at_drogue`` on the model).
     osqp_settings : dict, optional
         Overrides of ``OSQP_SETTINGS``.
+    rate_model : {"move", "lag"}
+        The lagged actuators' lead bound (module docstring).
+    gust_time_s : tuple of 3 float, optional
+        Correlation times L / V [s] (NED): if given, the air-data gust is predicted by the
+        Dryden transverse autocorrelation ``(1 - s / (2 t)) exp(-s / t)`` over the horizon
+        instead of held (measured, not the default: docs/closed_loop.md).
 
     Attributes (diagnostics, per run): ``solve_times_s``, ``iterations``, ``n_fallback``
     (failed solves), ``n_inaccurate``, ``n_clipped`` (``diagnostics()`` summarises them).
@@ -277,8 +303,8 @@ class MpcController:
 
     def __init__(self, model: HoseLinearModel, horizon_s: float = 2.0, preview_s: float = 0.0,
                  period_s: float = 0.1, weights: MpcWeights | None = None,
-                 gust: GustInputModel | None = None, osqp_settings: dict | None = None
-                 ) -> None:
+                 gust: GustInputModel | None = None, osqp_settings: dict | None = None,
+                 rate_model: str = "move", gust_time_s: tuple | None = None) -> None:
         self.period_s = check_positive("controller.period_s", period_s, "s")
         hs = float(horizon_s)
         if not (math.isfinite(hs) and MIN_HORIZON_S - 1e-9 <= hs <= MAX_HORIZON_S):
@@ -293,6 +319,10 @@ class MpcController:
             raise InputError("controller.preview_s", preview_s,
                              f"must be within 0..horizon_s = {hs} s")
         self.horizon_s, self.preview_s = hs, ps
+        if rate_model not in ("lag", "move"):
+            raise InputError("controller.rate_model", rate_model, "must be 'lag' or 'move'")
+        self.rate_model = rate_model
+        self.gust_time_s = None if gust_time_s is None else tuple(float(v) for v in gust_time_s)
         self.model = model
         self.weights = MpcWeights() if weights is None else weights
         self.gust = gust if gust is not None else linearise_gust_at_drogue(
@@ -323,7 +353,7 @@ class MpcController:
             import osqp
 
             pred = prediction_model(self.model, self.gust, self.period_s, tau_s)
-            lead = tau_s * rate if tau_s > 0.0 and math.isfinite(rate) else None
+            lead = self.lead_limit_deg(tau_s, rate)
             u0 = float(self.u0[0])  # equal struts (reset checks)
             qp = build_qp(pred, self.weights, self.n_steps,
                           (travel[0] - u0, travel[1] - u0), lead)
@@ -332,6 +362,14 @@ class MpcController:
                          **self.osqp_settings)
             self._cache[key] = (pred, qp, solver)
         return self._cache[key]
+
+    def lead_limit_deg(self, tau_s: float, rate: float) -> float | None:
+        """The bound on the model's lead |u_cmd - u_act| [deg] (None: no rate rows)."""
+        if not (tau_s > 0.0 and math.isfinite(rate)):
+            return None
+        if self.rate_model == "lag":
+            return tau_s * rate
+        return rate * self.period_s / (-math.expm1(-self.period_s / tau_s))
 
     def reset(self, ctx: ControllerContext) -> None:
         """Build (or reuse) the QP for the context's actuators and travel; clear the state."""
@@ -352,6 +390,7 @@ class MpcController:
         self._frozen = sc is not None and getattr(sc.turbulence, "mode", "uniform") == "frozen"
         self._d = np.zeros(2)
         self._last = None  # (x, du_cmd, g) of the previous sample
+        self._u_model_prev = None  # rate_model "move": the model's command of the last step
         self._plan = None
         self.solve_times_s = []
         self.n_fallback = self.n_inaccurate = self.n_clipped = 0
@@ -365,7 +404,8 @@ class MpcController:
                                                                  self.qp.A.shape[0] >
                                                                  (N + 1) * n + N * m else 1]
         self._row_sizes = [n, m, m][: len(self._row_blocks) + 1]
-        self._L = 1.0 - math.exp(-self.period_s / self.weights.disturbance_time_s)
+        td = self.weights.disturbance_time_s
+        self._L = 1.0 if td == 0.0 else -math.expm1(-self.period_s / td)
         self._Ed_pinv = np.linalg.pinv(self.pred.Ed)
 
     # ------------------------------------------------------------ pieces
@@ -405,6 +445,11 @@ class MpcController:
         N, T = self.n_steps, self.period_s
         g_now = self.gust_from_air_data(meas, x)
         g = np.tile(g_now, (N, 1))
+        if self.gust_time_s is not None:  # Dryden transverse autocorrelation, from g now
+            s = (np.arange(N) + 0.5) * T
+            for i in (1, 2):
+                tc = self.gust_time_s[i]
+                g[:, i] *= (1.0 - s / (2.0 * tc)) * np.exp(-s / tc)
         if self.preview_s > 0.0:
             s = np.minimum((np.arange(N) + 0.5) * T, self.preview_s)
             rn = float(meas.joint_ned_m[0])
@@ -427,7 +472,8 @@ class MpcController:
         pred, qp = self.pred, self.qp
         N, n, m = qp.N, qp.n, qp.m
         x = self.state_of(meas)
-        du_prev = np.asarray(meas.u_cmd_prev_deg, float) - self.u0
+        du_prev = np.asarray(meas.u_cmd_prev_deg if self._u_model_prev is None
+                             else self._u_model_prev, float) - self.u0
         if self._last is not None:  # disturbance observer on the one-step residual
             x1, du1, g1 = self._last
             res = x - (pred.Ad @ x1 + pred.Bd @ du1 + pred.Gd @ g1 + pred.Ed @ self._d)
@@ -471,7 +517,35 @@ class MpcController:
                 du = self.unconstrained_move(x, du_prev, w_c[0])
         u = self._enforce(du + self.u0, meas)
         self._last = (x, u - self.u0, g[0])
+        if self.rate_model == "move" and self.pred.lagged and math.isfinite(self._rate):
+            self._u_model_prev = u
+            return self._command_of_move(u, meas)
         return u
+
+    def _command_of_move(self, u_model: np.ndarray, meas: Measurement) -> np.ndarray:
+        """``rate_model = "move"``: the command whose one-period response of the
+        rate-limited lag (Eq. 22) is the model's move ``lead (1 - exp(-T / tau))``.
+
+        With u_cmd held over T and a lead L = u_cmd - u_act, the actuator moves
+        ``L (1 - exp(-T/tau))`` if |L| <= tau R (never rate-limited), else it runs at R for
+        t1 = |L| / R - tau and then lags: ``R t1 + tau R (1 - exp(-(T - t1)/tau))``, up to
+        R T at |L| = R (tau + T). The inverse is exact in the linear range and found by
+        bisection on t1 beyond it."""
+        T, tau, R = self.period_s, self._tau, self._rate
+        a = np.asarray(meas.actuator_deg, float)
+        g = -math.expm1(-T / tau)
+        move = (u_model - a) * g
+        mag = np.minimum(np.abs(move), R * T)
+        lead = mag / g
+        big = mag > tau * R * g
+        if np.any(big):
+            lo, hi = np.zeros(4), np.full(4, T)
+            for _ in range(40):
+                t1 = 0.5 * (lo + hi)
+                f = R * t1 + tau * R * (-np.expm1(-(T - t1) / tau))
+                lo, hi = np.where(f < mag, t1, lo), np.where(f < mag, hi, t1)
+            lead = np.where(big, R * (0.5 * (lo + hi) + tau), lead)
+        return np.clip(a + np.sign(move) * lead, self._travel[0], self._travel[1])
 
     @staticmethod
     def _shift(v: np.ndarray, starts: list[int], sizes: list[int]) -> np.ndarray:
@@ -490,7 +564,7 @@ class MpcController:
         hi = np.full(4, self._travel[1])
         if self.pred.lagged and math.isfinite(self._rate):
             a = np.asarray(meas.actuator_deg, float)
-            lead = self._tau * self._rate
+            lead = self.lead_limit_deg(self._tau, self._rate)
             lo, hi = np.maximum(lo, a - lead), np.minimum(hi, a + lead)
         uc = np.clip(u, lo, hi)
         if np.any(np.abs(uc - u) > 1e-3):
