@@ -2,9 +2,10 @@
 its own layer or below, and there are no import cycles between modules.
 
 Layers, bottom up:
-1. foundations: units, frames, atmosphere, paper, errors, io, protocols, plugins
+1. foundations: units, frames, atmosphere, paper, errors, io, protocols, plugins, flowfield
 2. physics models: aero, mass, disturbances, dynamics, control, estimation (dynamics knows
-   nothing of control, estimation or studies: a controller reaches the loop by a protocol)
+   nothing of control, disturbances, estimation or studies: a controller reaches the loop by
+   a protocol, a wind source as a record or the compiled closed form of flowfield)
 3. scenarios, metrics, results
 4. studies, campaign
 5. the public API (api, __init__), report, plots, cli
@@ -19,14 +20,14 @@ PKG = Path(__file__).resolve().parents[2] / "src" / "paradrogue"
 
 LAYER = {
     "units": 1, "frames": 1, "atmosphere": 1, "paper": 1, "errors": 1, "io": 1,
-    "protocols": 1, "plugins": 1,
+    "protocols": 1, "plugins": 1, "flowfield": 1,
     "aero": 2, "mass": 2, "disturbances": 2, "dynamics": 2, "control": 2, "estimation": 2,
     "scenarios": 3, "metrics": 3, "results": 3,
     "studies": 4, "campaign": 4,
     "api": 5, "__init__": 5, "report": 5, "plots": 5, "cli": 5,
 }
 # within layer 2, what each package may not import
-FORBIDDEN_SAME_LAYER = {"dynamics": {"control", "estimation"},
+FORBIDDEN_SAME_LAYER = {"dynamics": {"control", "estimation", "disturbances"},
                         "aero": {"dynamics", "control", "estimation", "disturbances"},
                         "mass": {"dynamics", "control", "estimation", "disturbances"},
                         "disturbances": {"dynamics", "control", "estimation"}}

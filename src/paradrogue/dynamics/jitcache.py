@@ -16,7 +16,7 @@ _PKG = Path(__file__).resolve().parent.parent
 _OWN = ("wind", "chain", "friction", "integrate")
 # the modules whose numba kernels are inlined into the dynamics kernels
 _DEP_GLOBS = ("frames.py", "aero/linear.py", "aero/table.py", "dynamics/actuators.py",
-              "disturbances/forebody.py", "disturbances/receiver.py", "dynamics/hose_aero.py",
+              "flowfield.py", "disturbances/receiver.py", "dynamics/hose_aero.py",
               "dynamics/jitcache.py", *(f"dynamics/{m}.py" for m in _OWN))
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from ..disturbances.forebody import forebody_wind_ned as _forebody_kernel
+from ..flowfield import forebody_wind_ned as _forebody_kernel
 from . import jitcache  # noqa: F401  (stale-cache guard, must run before the kernels load)
 
 
