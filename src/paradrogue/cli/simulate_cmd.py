@@ -46,7 +46,8 @@ def _overview_plot(res, path: Path) -> None:
               default=None, help="Write time histories (CSV, HDF5) and plots here.")
 @click.option("--json", "as_json", is_flag=True, help="Print the metrics as JSON.")
 @click.option("--design", type=str, default=None,
-              help="Override [controller] design (e.g. lqr-paper, lqr-hose, lqr-hose-lag); "
+              help="Override [controller] design (lqr-paper, lqr-paper-lag, lqr-hose, "
+                   "lqr-hose-lag, lqr-ff, lqr-ff-lag, mpc, ...); "
                    "enables the controller.")
 @click.option("--rate-limit-deg-s", "rate_limit", type=float, default=None,
               help="Lagged, rate-limited actuators at this rate [deg/s], the bandwidth from "

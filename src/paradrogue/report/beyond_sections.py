@@ -173,7 +173,8 @@ def robustness_section(ctx: Context) -> Section:
             f"({r['scenario']})", "Sec. IV setting", "(not in the paper; its Sec. IV leaves "
             "robustness to future work)",
             f"P(hold 5 cm after 5 s) = {h['probability']:.2f} [{h['ci95'][0]:.2f}, "
-            f"{h['ci95'][1]:.2f}]; max error after 5 s median {d['median']:.2f} m, p95 "
+            f"{h['ci95'][1]:.2f}]; max error after 5 s median {d['median']:.3f} m "
+            f"[{r['median_interval_m'][0]:.3f}, {r['median_interval_m'][1]:.3f}], p95 "
             f"{d['p95']:.2f} m; top rank correlations: {rank}",
             f"{r['n_runs']} runs, {r['n_failed']} failed; campaign file "
             f"campaign/examples/{r['name']}.toml", None,

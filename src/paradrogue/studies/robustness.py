@@ -77,9 +77,12 @@ def analyse(rows: Sequence[dict[str, Any]], parameters: Sequence[str], name: str
     summ = summarize(list(rows), hold_tolerance_m)
     ok = [r for r in rows if r.get("status") == "ok"]
     err = [r[f"metric_{METRIC}"] for r in ok if r.get(f"metric_{METRIC}") is not None]
+    from .station_keeping import median_interval
+
     return {"name": name, "n_runs": summ["n_runs"], "n_ok": summ["n_ok"],
             "n_failed": summ["n_failed"], "hold_tolerance_m": hold_tolerance_m,
             "hold": summ["hold"], "distribution": summ["metrics"].get(METRIC),
+            "median_interval_m": median_interval(err) if err else None,
             "max_error_m": summ["metrics"].get("max_error_m"),
             "saturated_fraction": summ["metrics"].get("saturated_fraction"),
             "failures": summ["failures"]["by_type"],
