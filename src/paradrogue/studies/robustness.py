@@ -15,9 +15,10 @@ and is analysed here:
   magnitude. The shipped campaigns draw independent uniforms, so each rank correlation is
   the monotone part of that parameter's effect with the others averaged out.
 
-Two campaigns ship under ``paradrogue/campaign/examples/``: ``bandwidth-25-robustness.toml``
+Campaigns ship under ``paradrogue/campaign/examples/``: ``bandwidth-25-robustness.toml``
 (lag-aware LQR, actuator mismatch matters) and ``worst-case-plant-uncertainty.toml`` (the
-paper's worst case and LQR).
+paper's worst case and LQR), and the same two (same draws) flown by the constraint-aware MPC
+(``-mpc``) and by the fast compiled option lqr-ff (``-lqr-ff``).
 """
 
 from __future__ import annotations
@@ -31,12 +32,15 @@ import numpy as np
 from ..errors import InputError
 
 EXAMPLES_DIR = Path(__file__).resolve().parents[1] / "campaign" / "examples"
-DEFAULT_CAMPAIGNS = ("bandwidth-25-robustness.toml", "worst-case-plant-uncertainty.toml")
+DEFAULT_CAMPAIGNS = ("bandwidth-25-robustness.toml", "worst-case-plant-uncertainty.toml",
+                     "bandwidth-25-robustness-mpc.toml", "worst-case-plant-uncertainty-mpc.toml",
+                     "bandwidth-25-robustness-lqr-ff.toml",
+                     "worst-case-plant-uncertainty-lqr-ff.toml")
 METRIC = "max_error_after_5s_m"
 
 
 def default_campaign_paths() -> list[Path]:
-    """The two shipped robustness campaigns."""
+    """The shipped robustness campaigns (paper LQR, MPC, lqr-ff)."""
     return [EXAMPLES_DIR / name for name in DEFAULT_CAMPAIGNS]
 
 
@@ -73,9 +77,12 @@ def analyse(rows: Sequence[dict[str, Any]], parameters: Sequence[str], name: str
     summ = summarize(list(rows), hold_tolerance_m)
     ok = [r for r in rows if r.get("status") == "ok"]
     err = [r[f"metric_{METRIC}"] for r in ok if r.get(f"metric_{METRIC}") is not None]
+    from .station_keeping import median_interval
+
     return {"name": name, "n_runs": summ["n_runs"], "n_ok": summ["n_ok"],
             "n_failed": summ["n_failed"], "hold_tolerance_m": hold_tolerance_m,
             "hold": summ["hold"], "distribution": summ["metrics"].get(METRIC),
+            "median_interval_m": median_interval(err) if err else None,
             "max_error_m": summ["metrics"].get("max_error_m"),
             "saturated_fraction": summ["metrics"].get("saturated_fraction"),
             "failures": summ["failures"]["by_type"],
