@@ -42,6 +42,14 @@ class Measurement:
         The command held since the previous sample [deg].
     joint_ned_m : ndarray (3,)
         Ball-joint position, tanker NED relative to the refueling point [m].
+    sensors : dict or None
+        With ``[sensors] enabled`` (docs/estimation.md): the raw sensor outputs a real
+        controller would get, the latest sample that has arrived (the latency applied):
+        ``joint_error_en_m`` (2,) measured ball joint minus the reference, east and down [m];
+        ``joint_velocity_en_mps`` (2,) or None (velocity not measured); ``sample_time_s``
+        (when that sample was taken, None before the first arrives); ``alpha_rad``,
+        ``beta_rad``, ``q_rad_s``, ``r_rad_s`` (air data and gyros with their errors).
+        None: perfect measurements only (the fields above).
     """
 
     t_s: float
@@ -53,6 +61,7 @@ class Measurement:
     actuator_deg: np.ndarray
     u_cmd_prev_deg: np.ndarray
     joint_ned_m: np.ndarray
+    sensors: dict | None = None
 
     def z(self, alpha_ref_rad: float, u_trim_deg: np.ndarray | None = None) -> np.ndarray:
         """The regulator's measurement vector of docs/interfaces.md,

@@ -132,3 +132,52 @@ def test_factory_in_a_scenario_file(tmp_path):
         {"controller": {"design": "python", "factory": f"{tmp_path}/nope.py:make"}})
     with pytest.raises(InputError, match="no such file"):
         pd.simulate(bad)
+
+
+def test_python_controller_sees_the_raw_sensor_outputs():
+    """With [sensors] on, meas.sensors carries the latest arrived joint-position sample (true
+    position at the sample time plus the pre-generated error, delayed by the latency: exact)
+    and the air data and gyros plus their errors, as the compiled loop's filter sees them."""
+    from paradrogue.scenarios.run import prepare
+
+    sc = pd.load_scenario("worst-case").with_changes({
+        "sensors": {"enabled": True, "position_rate_hz": 20.0, "position_latency_s": 0.1,
+                    "velocity": "measured"},
+        "run": {"duration_s": 2.0}})
+    seen = []
+
+    class Spy:
+        period_s = 0.1
+
+        def reset(self, ctx):
+            self.u = ctx.u_trim_deg
+
+        def step(self, t_s, meas):
+            seen.append(meas)
+            return self.u
+
+    res = pd.simulate(sc, seed=4, controller=Spy())
+    assert res.meta["sensors"] is True
+    prep = prepare(sc, 4, True, controller=Spy())
+    arr = prep.py_sensors.kernel_arrays(80, 0.025, 0.1)
+    n_sens, lat = int(arr["ints"][1]), int(arr["ints"][2])
+    assert (n_sens, lat) == (2, 2)
+    ref = np.array([res.meta[f"reference_joint_{a}_m"] for a in "ned"])
+    t = res.t_s
+    for k, m in enumerate(seen):
+        s = m.sensors
+        j = (4 * k) // n_sens - lat
+        if j < 0:
+            assert s["joint_error_en_m"] is None and s["sample_time_s"] is None
+            continue
+        ts = j * n_sens * 0.025
+        assert s["sample_time_s"] == pytest.approx(ts)
+        i = int(np.argmin(np.abs(t - ts)))
+        true = np.array([res["joint_e_m"][i], res["joint_d_m"][i]]) - ref[1:]
+        np.testing.assert_allclose(s["joint_error_en_m"], true + arr["position_m"][j],
+                                   atol=1e-12)
+        assert s["joint_velocity_en_mps"] is not None
+        assert s["alpha_rad"] == pytest.approx(m.alpha_rad + arr["control"][k, 0])
+    # without [sensors] there are none
+    pd.simulate(sc.with_changes({"sensors": {"enabled": False}}), seed=4, controller=Spy())
+    assert seen[-1].sensors is None

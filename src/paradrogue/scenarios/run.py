@@ -431,6 +431,7 @@ class Prepared:
     py_controller: Any = None  # a protocols.Controller run between compiled segments
     alpha_ref_rad: float | None = None  # the controller's trim alpha (None: no controller)
     design_actuator: ActuatorModel | None = None  # the nominal actuators the designs know
+    py_sensors: Any = None  # sensors (LoopSensors) whose outputs a Python controller reads
 
 
 CAMPAIGN_PARAMETERS = (
@@ -543,7 +544,7 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
         ql, qd = np.asarray(st_ref.link_quat), np.asarray(st_ref.drogue_quat)
     x0 = initial_state(plant, ql, qd, u_trim, sc.initial.offset_east_m,
                        sc.initial.offset_down_m)
-    spec = reg = py = alpha_ref = None
+    spec = reg = py = alpha_ref = py_sensors = None
     if sc.controller.enabled:
         reg = None if c.design in ("python", "mpc") else regulator_for(sc, design_act)
         if c.alpha_ref_deg is not None:
@@ -559,10 +560,13 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
             alpha_ref = reg.model.alpha_trim_rad
         if ctrl_on:
             if controller is not None or c.design in ("python", "mpc"):
-                if sc.sensors.enabled:
-                    raise InputError("sensors.enabled", True, "the sensor and filter models "
-                                     "run with the compiled regulators only, not with a "
-                                     "Python controller")
+                if sc.sensors.enabled and controller is None and c.design == "mpc":
+                    raise InputError("sensors.enabled", True, "design 'mpc' reads perfect "
+                                     "measurements (the sensor models feed the compiled "
+                                     "regulators' filter, and a Python controller's "
+                                     "meas.sensors)")
+                # a Python controller gets the raw sensor outputs in meas.sensors
+                py_sensors = sensors_for(sc, seed)
                 py = controller if controller is not None else (
                     mpc_controller_for(sc) if c.design == "mpc" else
                     make_controller(c.factory))
@@ -577,7 +581,7 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
                                       sensors_for(sc, seed), lead, travel)
     return Prepared(sc, plant, x0, np.asarray(u_trim, float), cat, "trim.static_equilibrium",
                     ref, spec, reg, np.asarray(u_trim, float), plant_act, seed, gusts, fb,
-                    py, alpha_ref, design_act)
+                    py, alpha_ref, design_act, py_sensors)
 
 
 def simulate_prepared(prep: Prepared) -> tuple[SimulationResult, float]:
@@ -592,9 +596,14 @@ def simulate_prepared(prep: Prepared) -> tuple[SimulationResult, float]:
             raise InputError("controller.period_s", prep.py_controller.period_s,
                              f"the controller's period differs from the scenario's "
                              f"controller.period_s = {sc.controller.period_s}")
+        sens = None
+        if prep.py_sensors is not None:
+            n_steps = int(round(sc.run.duration_s / sc.run.dt_s))
+            sens = prep.py_sensors.kernel_arrays(n_steps, sc.run.dt_s, sc.controller.period_s)
         raw = run_with_controller(prep.plant, prep.x0, sc.run.duration_s,
                                   prep.py_controller, context_for(prep), sc.run.dt_s,
-                                  u_init_deg=prep.u_deg, record_every=sc.run.record_every)
+                                  u_init_deg=prep.u_deg, record_every=sc.run.record_every,
+                                  sensors=sens)
     else:
         raw = run(prep.plant, prep.x0, sc.run.duration_s, sc.run.dt_s,
                   u_open_deg=prep.u_deg, controller=prep.controller,
@@ -619,7 +628,7 @@ def simulate_prepared(prep: Prepared) -> tuple[SimulationResult, float]:
     elif prep.py_controller is not None:
         meta["controller"] = (sc.controller.design if sc.controller.design != "python"
                               else "python") + f" ({type(prep.py_controller).__name__})"
-        meta["sensors"] = False
+        meta["sensors"] = prep.py_sensors is not None
         meta["alpha_ref_deg"] = math.degrees(prep.alpha_ref_rad)
     res = from_raw_run(raw, meta)
     for k, a in enumerate("ned"):
