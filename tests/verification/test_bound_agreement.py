@@ -237,3 +237,33 @@ def test_jacobian_at_the_travel_limits():
     for k in range(3):
         np.testing.assert_allclose(np.diag(B[k, tg.u_act, :]), 1.0 - g, atol=1e-6)
         np.testing.assert_allclose(np.diag(A[k, tg.u_act, tg.u_act]), g, atol=1e-6)
+
+
+def _no_causal_controller_beats_the_bound(seed):
+    """The bound is the best any command sequence does with the whole record known: no causal
+    design (paper LQR, hose LQR, lqr-ff, MPC) may beat its RMS after 5 s on the same seed by
+    more than the replay tolerance (10 %); if one did, the reference would not be optimal.
+    Worst case, the full 20 s, one seed here (seeds 1-6 and every case in the report and in
+    benchmarks/control.py, which print the per-seed gaps)."""
+    import paradrogue as pd
+    from paradrogue.scenarios.overrides import with_design
+    from paradrogue.studies.bound import bound_summary
+
+    sc = pd.load_scenario("worst-case")
+    b = bound_summary(sc, seed, minimax=False)
+    assert b["converged"]
+    for design in ("lqr-paper", "lqr-hose", "lqr-ff", "mpc"):
+        m = pd.simulate(with_design(sc, design), seed=seed).metrics
+        print(f"\nseed {seed}: {design} RMS {m['rms_error_after_5s_m']:.4f} m, bound "
+              f"{b['rms_error_after_5s_m']:.4f} m")
+        assert m["rms_error_after_5s_m"] >= (1 - TOL) * b["rms_error_after_5s_m"]
+
+
+def test_no_causal_controller_beats_the_bound():
+    _no_causal_controller_beats_the_bound(1)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [2, 3, 4, 5, 6])
+def test_no_causal_controller_beats_the_bound_more_seeds(seed):
+    _no_causal_controller_beats_the_bound(seed)

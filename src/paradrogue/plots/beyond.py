@@ -80,7 +80,8 @@ def station_keeping_scale(sweep: dict[str, Any]):
                                     ("median_max_error_after_5s_m", "max"))):
         ax = axs[k]
         if "bound" in rows[0]:
-            ax.plot(s, [r["bound"][key] for r in rows], "k-", lw=2, label="clairvoyant bound")
+            ax.plot(s, [r["bound"][key] for r in rows], "k-", lw=2,
+                    label=f"clairvoyant bound (seeds {sweep.get('bound_seeds')})")
         for fam in rows[0]["designs"]:
             ax.plot(s, [r["designs"][fam][key] for r in rows], "o-", label=fam)
         ax.axhline(0.05, color="k", ls=":", label="5 cm")

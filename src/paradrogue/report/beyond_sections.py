@@ -267,12 +267,13 @@ def station_keeping_section(ctx: Context) -> Section:
     scales = (0.25, 1.0) if ctx.quick else (0.1, 0.25, 0.5, 0.75, 1.0, 1.5)
     lag_seeds = tuple(range(first, first + (4 if ctx.quick else 20)))
     lag_factors = (0.5, 1.5) if ctx.quick else (0.5, 0.75, 1.0, 1.25, 1.5)
-    rows = [sk.station_keeping_table(seeds, (c,), with_bound=c in bound_cases)[0]
-            for c in cases]
-    # the bound at every scale on the first three seeds (the table's seeds at scale 1 are
-    # shared): about 2 min on 2 cores
-    sweep = sk.turbulence_scale_sweep(scales, seeds if ctx.quick else seeds[:3],
-                                      with_bound=not ctx.quick)
+    # the bound's minimax variant for the worst case (the Fig. 12 verdict), the QP elsewhere
+    # (its max an upper estimate); about 4 min on 2 cores
+    rows = [sk.station_keeping_table(seeds, (c,), with_bound=c in bound_cases,
+                                     minimax_cases=("worst-case",))[0] for c in cases]
+    # the QP bound at every scale on the first two seeds
+    sweep = sk.turbulence_scale_sweep(scales, seeds, with_bound=not ctx.quick,
+                                      bound_seeds=seeds[:2], minimax=False)
     preview = sk.preview_study(seeds=seeds)
     lag = sk.lag_mismatch_sweep(lag_factors, lag_seeds)
     ctx.config["station_keeping"] = {"seeds": list(seeds), "cases": list(cases),
@@ -296,7 +297,8 @@ def station_keeping_section(ctx: Context) -> Section:
                            cell(b) if b else "not computed",
                            *(cell(r["designs"][f]) for f in sk.DESIGN_FAMILIES), r["verdict"]])
     tab = Table(f"Station keeping: medians over seeds {seeds[0]}-{seeds[-1]} of the per-seed "
-                "RMS / max of |e| after 5 s [m]",
+                "RMS / max of |e| after 5 s [m]; the bound's max is its minimax variant's for "
+                "the worst case, elsewhere the RMS-optimal sequence's (an upper estimate)",
                 ["case", "paper's claim", "target RMS / max", "clairvoyant bound",
                  "paper's LQR", "hose LQR", "MPC", "lqr-ff (fast)", "verdict (best design)"],
                 table_rows)

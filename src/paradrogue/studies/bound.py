@@ -34,17 +34,32 @@ def bound_for_scenario(sc, seed: int | None = None, variant: str = "rms",
                              **options)
 
 
-def bound_summary(sc, seed: int | None = None, **options: Any) -> dict[str, Any]:
+def bound_summary(sc, seed: int | None = None, minimax: bool = True,
+                  **options: Any) -> dict[str, Any]:
     """Both variants (the minimax one warm-started from the RMS solution), JSON-ready:
     ``rms_error_after_5s_m`` the QP's replayed RMS, ``max_error_after_5s_m`` the minimax
     variant's replayed max, ``predicted_rms_error_after_5s_m`` / ``replay_...`` of the QP,
     ``iterations`` / ``solve_time_s`` of both together, ``converged`` both; per variant the
-    full summaries under ``variants``."""
+    full summaries under ``variants``. ``minimax = False`` solves the QP only (about half the
+    time); ``max_error_after_5s_m`` is then the QP sequence's replayed max, an upper estimate
+    of the smallest achievable max (``max_variant`` says which)."""
     seed_ = sc.turbulence.seed if seed is None else int(seed)
     r = bound_for_scenario(sc, seed_, "rms", **options)
+    if not minimax:
+        return {
+            "scenario": sc.name, "seed": seed_, "max_variant": "rms",
+            "rms_error_after_5s_m": r.replay_rms_error_after_5s_m,
+            "max_error_after_5s_m": r.replay_max_error_after_5s_m,
+            "replay_rms_error_after_5s_m": r.replay_rms_error_after_5s_m,
+            "predicted_rms_error_after_5s_m": r.predicted_rms_error_after_5s_m,
+            "replay_max_error_after_5s_m": r.replay_max_error_after_5s_m,
+            "predicted_max_error_after_5s_m": None,
+            "iterations": r.iterations, "solve_time_s": r.solve_time_s,
+            "converged": bool(r.converged), "variants": {"rms": r.summary()},
+        }
     m = bound_for_scenario(sc, seed_, "minimax", u_init_deg=r.u_cmd_deg, **options)
     return {
-        "scenario": sc.name, "seed": seed_,
+        "scenario": sc.name, "seed": seed_, "max_variant": "minimax",
         "rms_error_after_5s_m": r.replay_rms_error_after_5s_m,
         "max_error_after_5s_m": m.replay_max_error_after_5s_m,
         "replay_rms_error_after_5s_m": r.replay_rms_error_after_5s_m,

@@ -116,45 +116,53 @@ def controller_runs(case: str, seeds: Sequence[int] = SEEDS,
     return out
 
 
-def _bound_one(case: str, seed: int, turbulence_scale: float) -> dict[str, Any]:
+def _bound_one(case: str, seed: int, turbulence_scale: float, minimax: bool
+               ) -> dict[str, Any]:
     from .bound import bound_summary
 
     sc = case_scenario(case)
     if turbulence_scale != 1.0:
         sc = sc.with_changes({"turbulence": {"scale": float(turbulence_scale)}})
-    b = bound_summary(sc, int(seed))
+    b = bound_summary(sc, int(seed), minimax=minimax)
     b.pop("variants", None)
     return b
 
 
-_BOUNDS: dict[tuple[str, int, float], dict[str, Any]] = {}
+_BOUNDS: dict[tuple[str, int, float, bool], dict[str, Any]] = {}
 
 
 def bound_runs(case: str, seeds: Sequence[int] = SEEDS, turbulence_scale: float = 1.0,
-               progress: Callable[[str], None] | None = None, workers: int | None = None
-               ) -> list[dict[str, Any]]:
-    """The clairvoyant bound (both variants) of ``case`` per seed (studies.bound), computed
-    in ``workers`` processes (default: one per CPU, at most one per seed) and kept for the
-    rest of this process (the report's sections share them)."""
+               progress: Callable[[str], None] | None = None, workers: int | None = None,
+               minimax: bool = True) -> list[dict[str, Any]]:
+    """The clairvoyant bound of ``case`` per seed (studies.bound; both variants, or the QP
+    only with ``minimax = False``), computed in ``workers`` processes (default: one per CPU,
+    at most one per seed) and kept for the rest of this process (the report's sections share
+    them)."""
     import os
     from concurrent.futures import ProcessPoolExecutor
     from multiprocessing import get_context
 
-    todo = [s for s in seeds if (case, int(s), float(turbulence_scale)) not in _BOUNDS]
+    def key(s):
+        return (case, int(s), float(turbulence_scale), bool(minimax))
+
+    def have(s):  # a minimax solution also answers a QP-only request
+        return key(s) in _BOUNDS or (case, int(s), float(turbulence_scale), True) in _BOUNDS
+
+    todo = [s for s in seeds if not have(s)]
     if progress is not None and todo:
         progress(f"{case} bound, seeds {', '.join(str(s) for s in todo)}")
     n_w = min(len(todo), workers or os.cpu_count() or 1)
     if n_w > 1:
         with ProcessPoolExecutor(n_w, mp_context=get_context("spawn")) as ex:
-            futs = {s: ex.submit(_bound_one, case, int(s), float(turbulence_scale))
+            futs = {s: ex.submit(_bound_one, case, int(s), float(turbulence_scale), minimax)
                     for s in todo}
             for s, f in futs.items():
-                _BOUNDS[(case, int(s), float(turbulence_scale))] = f.result()
+                _BOUNDS[key(s)] = f.result()
     else:
         for s in todo:
-            _BOUNDS[(case, int(s), float(turbulence_scale))] = _bound_one(
-                case, int(s), float(turbulence_scale))
-    return [_BOUNDS[(case, int(s), float(turbulence_scale))] for s in seeds]
+            _BOUNDS[key(s)] = _bound_one(case, int(s), float(turbulence_scale), minimax)
+    return [_BOUNDS[key(s)] if key(s) in _BOUNDS else
+            _BOUNDS[(case, int(s), float(turbulence_scale), True)] for s in seeds]
 
 
 def summarise(runs: Sequence[dict[str, Any]]) -> dict[str, Any]:
@@ -192,10 +200,12 @@ def verdict(case: str, best: dict[str, Any], bound: dict[str, Any] | None) -> st
 
 def station_keeping_table(seeds: Sequence[int] = SEEDS, cases: Sequence[str] = tuple(CASES),
                           families: Sequence[str] = DESIGN_FAMILIES, with_bound: bool = True,
-                          progress: Callable[[str], None] | None = None) -> list[dict]:
+                          progress: Callable[[str], None] | None = None,
+                          minimax_cases: Sequence[str] | None = None) -> list[dict]:
     """One row per case: the paper's claim, the targets, the bound and every design (medians
     of per-seed figures), the per-seed gap of each design to the bound, the verdict of the
-    best design (the smallest median RMS)."""
+    best design (the smallest median RMS). ``minimax_cases`` (default: all) get the bound's
+    minimax variant; the others the QP's max (an upper estimate of the smallest max)."""
     rows = []
     for case in cases:
         runs = controller_runs(case, seeds, families, progress=progress)
@@ -210,7 +220,8 @@ def station_keeping_table(seeds: Sequence[int] = SEEDS, cases: Sequence[str] = t
                                             for f, rr in runs.items()}}
         bound = None
         if with_bound:
-            b = bound_runs(case, seeds, progress=progress)
+            mm = minimax_cases is None or case in minimax_cases
+            b = bound_runs(case, seeds, progress=progress, minimax=mm)
             bound = {"median_rms_error_after_5s_m": _median([x["rms_error_after_5s_m"]
                                                              for x in b]),
                      "median_max_error_after_5s_m": _median([x["max_error_after_5s_m"]
@@ -219,7 +230,8 @@ def station_keeping_table(seeds: Sequence[int] = SEEDS, cases: Sequence[str] = t
                                    "max": x["max_error_after_5s_m"],
                                    "predicted_rms": x["predicted_rms_error_after_5s_m"],
                                    "converged": x["converged"], "solve_time_s":
-                                   x["solve_time_s"]} for s, x in zip(seeds, b, strict=True)]}
+                                   x["solve_time_s"]} for s, x in zip(seeds, b, strict=True)],
+                     "max_variant": "minimax" if mm else "rms"}
             row["gap_rms_m"] = {f: [r["rms_error_after_5s_m"] - x["rms_error_after_5s_m"]
                                     for r, x in zip(rr, b, strict=True)]
                                 for f, rr in runs.items()}
@@ -234,21 +246,25 @@ def station_keeping_table(seeds: Sequence[int] = SEEDS, cases: Sequence[str] = t
 def turbulence_scale_sweep(scales: Sequence[float] = (0.1, 0.25, 0.5, 0.75, 1.0, 1.5),
                            seeds: Sequence[int] = SEEDS, case: str = "worst-case",
                            families: Sequence[str] = DESIGN_FAMILIES, with_bound: bool = True,
-                           progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+                           progress: Callable[[str], None] | None = None,
+                           bound_seeds: Sequence[int] | None = None,
+                           minimax: bool = True) -> dict[str, Any]:
     """Median RMS / max after 5 s against the turbulence scale (the record times s) for the
-    bound and each design."""
+    bound (on ``bound_seeds``, default ``seeds``) and each design."""
     rows = []
     for s in scales:
         runs = controller_runs(case, seeds, families, s, progress)
         row = {"turbulence_scale": float(s), "designs": {f: summarise(r)
                                                          for f, r in runs.items()}}
         if with_bound:
-            b = bound_runs(case, seeds, s, progress)
+            b = bound_runs(case, seeds if bound_seeds is None else bound_seeds, s, progress,
+                           minimax=minimax)
             row["bound"] = {"median_rms_error_after_5s_m": _median(
                 [x["rms_error_after_5s_m"] for x in b]), "median_max_error_after_5s_m":
                 _median([x["max_error_after_5s_m"] for x in b])}
         rows.append(row)
-    return {"case": case, "seeds": list(seeds), "rows": rows}
+    return {"case": case, "seeds": list(seeds), "rows": rows,
+            "bound_seeds": list(seeds if bound_seeds is None else bound_seeds)}
 
 
 def preview_study(previews_s: Sequence[float] = (0.0, 0.45, 2.0), seeds: Sequence[int] = SEEDS,
