@@ -343,6 +343,17 @@ def worst_case_section(ctx: Context) -> Section:
     sat = float(np.median([m["saturated_fraction"] for m in on]))
     n = len(on)
     ctx.config["worst_case"] = {"scenario": "worst-case", "seeds": list(seeds)}
+    # is 5 cm physically reachable here? the clairvoyant bound (beyond the paper; shared with
+    # the station-keeping section): the smallest max error after 5 s of any command sequence
+    from ..studies import station_keeping as sk
+
+    b_seeds = tuple(range(first, first + (1 if ctx.quick else 6)))
+    bound = sk.bound_runs("worst-case", b_seeds, minimax=True)
+    b_max = [x["max_error_after_5s_m"] for x in bound]
+    b_hold = sum(v <= 0.05 for v in b_max)
+    reach = (f"; physically reachable? the clairvoyant bound (perfect foresight of the gusts "
+             f"and the receiver, within the travel) holds 5 cm on {b_hold} of {len(b_max)} "
+             f"seeds (median {float(np.median(b_max)):.3f} m)")
     claims = [
         Claim("worst_uncontrolled", "Moderate wind and the receiver forebody may generate 4 m "
               "of drogue motion without control", "Fig. 12 left", "about 4 m",
@@ -352,10 +363,11 @@ def worst_case_section(ctx: Context) -> Section:
         Claim("worst_controlled", "The LQR drives the error within +/-5 cm within 5 s",
               "Fig. 12 right", "<= 0.05 m after 5 s",
               f"median {after_on:.3f} m after 5 s; {100 * hold:.0f} % of seeds hold; "
-              f"commands saturated {100 * sat:.0f} % of the time",
+              f"commands saturated {100 * sat:.0f} % of the time" + reach,
               "paper weights (Eqs. 32-33) unchanged, free-drogue design, ideal actuators, "
               "10 Hz ZOH (docs/closed_loop.md)", bool(hold == 1.0),
-              {"median_max_error_after_5s_m": after_on, "hold_fraction": hold}),
+              {"median_max_error_after_5s_m": after_on, "hold_fraction": hold,
+               "bound_max_error_after_5s_m": b_max, "bound_seeds": list(b_seeds)}),
     ]
     return Section("worst_case", "", text="1 m initial vertical offset, moderate turbulence at "
                    "125 KIAS (2600 ft), the F-18 approach, ideal actuators, 20 s.",
