@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 
 from .errors import check_range
-from .units import FT_M, KT_MPS
+from .units import FT_M, G0_MPS2, KT_MPS
 
 T0_K = 288.15  # [K] sea-level temperature
 P0_PA = 101325.0  # [Pa] sea-level pressure
@@ -19,7 +19,7 @@ RHO0_KGPM3 = 1.225  # [kg/m^3] sea-level density
 LAPSE_K_PER_M = 0.0065  # [K/m] tropospheric lapse rate
 R_AIR = 287.05287  # [J/(kg K)]
 GAMMA = 1.4
-G0 = 9.80665  # [m/s^2]
+G0 = G0_MPS2  # [m/s^2] standard gravity (units)
 H_TROPOPAUSE_M = 11000.0
 H_MAX_M = 20000.0
 A0_MPS = math.sqrt(GAMMA * R_AIR * T0_K)

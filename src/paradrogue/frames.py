@@ -113,6 +113,43 @@ def quat_from_dcm(c: np.ndarray) -> np.ndarray:
     return quat_normalize(q)
 
 
+# ---- vectorised helpers (NumPy, not compiled): linearisations and the bound
+def quat_multiply_batch(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product (scalar first), broadcasting over leading axes."""
+    a0, a1, a2, a3 = np.moveaxis(a, -1, 0)
+    b0, b1, b2, b3 = np.moveaxis(b, -1, 0)
+    return np.stack([a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
+                     a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
+                     a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
+                     a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0], axis=-1)
+
+
+def quat_exp(phi: np.ndarray) -> np.ndarray:
+    """exp(phi / 2) as a unit quaternion (rotation by the vector phi [rad])."""
+    ang = np.linalg.norm(phi, axis=-1, keepdims=True)
+    half = 0.5 * ang
+    s = np.where(ang > 1e-300, np.sin(half) / np.where(ang > 1e-300, ang, 1.0), 0.5)
+    return np.concatenate([np.cos(half), s * phi], axis=-1)
+
+
+def quat_log_relative(q_nom: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """phi with q = q_nom (x) exp(phi / 2) (small rotations; sign-safe)."""
+    qc = q_nom * np.array([1.0, -1.0, -1.0, -1.0])
+    d = quat_multiply_batch(qc, q)
+    sgn = np.where(d[..., :1] < 0.0, -1.0, 1.0)
+    d = d * sgn
+    v = d[..., 1:]
+    sn = np.linalg.norm(v, axis=-1, keepdims=True)
+    ang = 2.0 * np.arctan2(sn, d[..., :1])
+    scale = np.where(sn > 1e-300, ang / np.where(sn > 1e-300, sn, 1.0), 2.0)
+    return scale * v
+
+
+def quat_conjugate(q: np.ndarray) -> np.ndarray:
+    """Conjugate (inverse of a unit quaternion), scalar first, broadcasting."""
+    return np.asarray(q, float) * np.array([1.0, -1.0, -1.0, -1.0])
+
+
 @nb.njit(cache=True)
 def skew(v):
     """Cross-product matrix [v x]."""

@@ -26,6 +26,7 @@ import numpy as np
 
 from . import paper
 from .errors import InputError
+from .units import G0_MPS2
 
 TE_CONE_HALF_ANGLE_DEG = 20.0
 ACTUATOR_AZIMUTH_DEG = (90.0, 180.0, 270.0, 0.0)  # about the -x axis from +z(down): 1 stbd, 2 top
@@ -51,8 +52,8 @@ class HoseProperties:
 
 
 def paper_g() -> float:
-    """Gravity [m/s^2] used throughout (standard gravity)."""
-    return 9.80665
+    """Gravity [m/s^2] used throughout (standard gravity, ``units.G0_MPS2``)."""
+    return G0_MPS2
 
 
 def hose_properties(full_of_fuel: bool = True, length_m: float | None = None) -> HoseProperties:

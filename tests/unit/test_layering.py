@@ -117,3 +117,19 @@ def test_no_import_cycles_between_modules():
         if state.get(n) is None:
             visit(n, [])
     assert not cycles, "import cycles:\n" + "\n".join(cycles)
+
+
+def test_one_home_for_rotations_and_gravity():
+    """Quaternion helpers live in frames.py only; standard gravity is written in units.py
+    only (every other module takes it from there)."""
+    import re
+
+    quat_def = re.compile(r"^def (_?q(uat)?_?(mul|exp|log|conj)\w*)\(", re.M)
+    bad = []
+    for f in PKG.rglob("*.py"):
+        text = f.read_text()
+        if f.name != "frames.py" and quat_def.search(text):
+            bad.append(f"{f.relative_to(PKG)}: {quat_def.search(text).group(1)}")
+        if f.name != "units.py" and "9.80665" in text:
+            bad.append(f"{f.relative_to(PKG)}: 9.80665")
+    assert not bad, bad

@@ -66,43 +66,12 @@ from ..dynamics.records import (
     make_sensor_inputs,
 )
 from ..errors import DivergenceError, InputError, check_positive
+from ..frames import quat_exp, quat_log_relative, quat_multiply_batch
 
 VARIANTS = ("rms", "minimax")
 N_POLYGON = 16  # sides of the polygon norm of the minimax variant
 RATE_MARGIN = 0.02  # the rate constraint holds 2 % below the limit (linearisation error)
 HOLD_MARGIN = 0.03  # the holding moment is kept 3 % below the breakaway moment M_s
-
-
-# ---------------------------------------------------------------- quaternion helpers
-def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product (scalar first), broadcasting over leading axes."""
-    a0, a1, a2, a3 = np.moveaxis(a, -1, 0)
-    b0, b1, b2, b3 = np.moveaxis(b, -1, 0)
-    return np.stack([a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
-                     a0 * b1 + a1 * b0 + a2 * b3 - a3 * b2,
-                     a0 * b2 - a1 * b3 + a2 * b0 + a3 * b1,
-                     a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0], axis=-1)
-
-
-def _qexp(phi: np.ndarray) -> np.ndarray:
-    """exp(phi / 2) as a unit quaternion (rotation by the vector phi [rad])."""
-    ang = np.linalg.norm(phi, axis=-1, keepdims=True)
-    half = 0.5 * ang
-    s = np.where(ang > 1e-300, np.sin(half) / np.where(ang > 1e-300, ang, 1.0), 0.5)
-    return np.concatenate([np.cos(half), s * phi], axis=-1)
-
-
-def _qlog_rel(q_nom: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """phi with q = q_nom (x) exp(phi / 2) (small rotations; sign-safe)."""
-    qc = q_nom * np.array([1.0, -1.0, -1.0, -1.0])
-    d = _qmul(qc, q)
-    sgn = np.where(d[..., :1] < 0.0, -1.0, 1.0)
-    d = d * sgn
-    v = d[..., 1:]
-    sn = np.linalg.norm(v, axis=-1, keepdims=True)
-    ang = 2.0 * np.arctan2(sn, d[..., :1])
-    scale = np.where(sn > 1e-300, ang / np.where(sn > 1e-300, sn, 1.0), 2.0)
-    return scale * v
 
 
 # ---------------------------------------------------------------- tangent coordinates
@@ -130,7 +99,7 @@ class _Tangent:
         out = np.repeat(x[None, :], d.shape[0], axis=0)
         for i in range(n + 1):
             q = x[4 * i:4 * i + 4]
-            out[:, 4 * i:4 * i + 4] = _qmul(q, _qexp(d[:, 3 * i:3 * i + 3]))
+            out[:, 4 * i:4 * i + 4] = quat_multiply_batch(q, quat_exp(d[:, 3 * i:3 * i + 3]))
         j = 3 * (n + 1)
         out[:, 4 * (n + 1):4 * (n + 1) + 2 * n + 3] += d[:, j:j + 2 * n + 3]
         if self.lagged:
@@ -142,7 +111,8 @@ class _Tangent:
         n = self.n_links
         out = np.zeros((x.shape[0], self.size))
         for i in range(n + 1):
-            out[:, 3 * i:3 * i + 3] = _qlog_rel(x_nom[4 * i:4 * i + 4], x[:, 4 * i:4 * i + 4])
+            out[:, 3 * i:3 * i + 3] = quat_log_relative(x_nom[4 * i:4 * i + 4],
+                                                        x[:, 4 * i:4 * i + 4])
         j = 3 * (n + 1)
         out[:, j:j + 2 * n + 3] = x[:, 4 * (n + 1):4 * (n + 1) + 2 * n + 3] \
             - x_nom[4 * (n + 1):4 * (n + 1) + 2 * n + 3]

@@ -57,7 +57,7 @@ from ..dynamics.integrate import state_derivative
 from ..dynamics.plant import PackedPlant
 from ..dynamics.records import DiagView
 from ..errors import InputError, check_positive
-from ..frames import quat_multiply, quat_to_dcm
+from ..frames import quat_conjugate, quat_multiply, quat_to_dcm
 from ..paper import U0_DEG
 from .actuators import ActuatorModel
 from .lqr import LqrDesign, augment_with_lag, design_lqr, dlqr, zoh
@@ -71,8 +71,6 @@ POSITION_TOLERANCE_M = 0.05  # the paper's +/- 5 cm
 TRAVEL_BELOW_HOLE9_DEG = U0_DEG - U_MIN_DEG  # 7.24 deg, the smaller side of the travel
 
 
-def _conj(q: np.ndarray) -> np.ndarray:
-    return np.array([q[0], -q[1], -q[2], -q[3]])
 
 
 @dataclass(frozen=True)
@@ -108,7 +106,7 @@ def full_state(plant: PackedPlant, x_eq: np.ndarray, xh, u_deg) -> np.ndarray:
     xh = np.asarray(xh, float).reshape(4)
     q0 = x_eq[lay.q_link][:4]
     qd0 = x_eq[lay.q_drogue]
-    q_rel = quat_multiply(_conj(q0), qd0)
+    q_rel = quat_multiply(quat_conjugate(q0), qd0)
     phi = np.array([0.0, xh[0], xh[1]])
     ang = float(np.linalg.norm(phi))
     dq = np.array([1.0, 0.0, 0.0, 0.0]) if ang == 0.0 else np.concatenate(

@@ -6,7 +6,7 @@ import numpy as np
 
 from .. import paper
 from ..plots import new_figure
-from ..units import FT_M
+from ..units import FT_M, G0_MPS2
 from .context import Context, make_figure
 from .model import Claim, Section
 
@@ -26,7 +26,7 @@ def aero_section(ctx: Context) -> Section:
     loads = aero.loads(fc.qbar_Pa, u0, paper.ALPHA0_DEG, 0.0)
     drag_lbf = -loads.force_body_N[0] / LBF_N
     d = drogue_mass_properties()
-    w_moment = d.mass_kg * 9.80665 * (-d.cg_body_m[0])
+    w_moment = d.mass_kg * G0_MPS2 * (-d.cg_body_m[0])
     alpha_trim = trim_alpha_deg_estimate(aero, fc.qbar_Pa, w_moment)
     ctx.config["aero"] = {"model": "linear", "struts": 2, "airspeed_kias": fc.airspeed_kias,
                           "altitude_m": fc.altitude_m}

@@ -33,7 +33,7 @@ import numpy as np
 from ..dynamics.integrate import state_derivative
 from ..dynamics.plant import PackedPlant, PlantConfig, build_plant
 from ..errors import InputError
-from ..frames import quat_multiply, quat_to_dcm
+from ..frames import quat_conjugate, quat_multiply, quat_to_dcm
 
 DEFAULT_LINKS = (1, 2, 5, 10, 20)
 CLOSED_LOOP_LINKS = (1, 5, 20)
@@ -53,8 +53,6 @@ def check_links(links: Sequence[int], field: str = "links") -> tuple[int, ...]:
 
 
 # --------------------------------------------------------------------------- linearisation
-def _conj(q: np.ndarray) -> np.ndarray:
-    return np.array([q[0], -q[1], -q[2], -q[3]])
 
 
 def state_at(plant: PackedPlant, x0: np.ndarray, th: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -65,7 +63,7 @@ def state_at(plant: PackedPlant, x0: np.ndarray, th: np.ndarray, w: np.ndarray) 
     s = lay.unpack_state(x0)
     ql0 = np.array(s["link_quats"])
     qd0 = np.array(s["drogue_quat"])
-    q_rel = quat_multiply(_conj(ql0[-1]), qd0)
+    q_rel = quat_multiply(quat_conjugate(ql0[-1]), qd0)
     ql = np.empty_like(ql0)
     for i in range(n):
         dq = np.array([1.0, 0.0, 0.5 * th[i, 0], 0.5 * th[i, 1]])
