@@ -99,7 +99,7 @@ def linearize(scenario: Scenario | str | Path, model: str = "hose"):
 
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     if model == "hose":
-        from .scenarios.run import _hose_models
+        from .scenarios.build import _hose_models
 
         j = sc.joint
         from .units import IN_M, LBF_N
@@ -128,7 +128,7 @@ def trim(scenario: Scenario | str | Path, u_deg=None):
     ``u_deg`` (4,) [deg] (default: its ``[actuators]`` setting)."""
     import numpy as np
 
-    from .scenarios.run import _static
+    from .scenarios.build import _static
 
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     u = np.asarray(sc.actuators.angles_deg() if u_deg is None else u_deg, float)

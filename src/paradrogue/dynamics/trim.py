@@ -34,6 +34,7 @@ Solution, O(N), exact for this model:
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -466,5 +467,58 @@ def natural_joint_position_ned_m(airspeed_kias: float = 125.0, altitude_m: float
     return np.asarray(res.node_ned_m, dtype=float)[-1].reshape(3).copy()
 
 
+def trim_for_offset(static: Callable[[np.ndarray], StaticState], offset_east_m: float,
+                    offset_down_m: float, tol_m: float = 1e-4,
+                    field: str = "reference_offset_m") -> tuple[np.ndarray, StaticState]:
+    """Actuator setting u_trim [deg] whose static equilibrium puts the ball joint at the
+    natural catenary plus (east, down) offset: the smallest deviation from hole 9 (2-norm)
+    within the travel, found by Newton steps on the statics with a minimum-norm, bounded
+    linear step (SLSQP). ``static(u_deg)`` is the static equilibrium at a setting (e.g.
+    :func:`static_equilibrium` with the flight condition bound). Raises InputError naming
+    ``field`` if the offset is outside the reachable envelope."""
+    from scipy.optimize import minimize
+
+    from ..aero.struts import U_MAX_DEG, U_MIN_DEG
+    from ..paper import U0_DEG
+
+    u0 = np.full(4, U0_DEG)
+    st0 = static(u0)
+    target = st0.joint_ned_m[1:] + np.array([offset_east_m, offset_down_m])
+    if offset_east_m == 0.0 and offset_down_m == 0.0:
+        return u0, st0
+    u = u0.copy()
+    st = st0
+    for _ in range(8):
+        r = target - st.joint_ned_m[1:]
+        if np.linalg.norm(r) < tol_m:
+            return u, st
+        J = np.zeros((2, 4))
+        h = 0.05
+        for k in range(4):
+            du = np.zeros(4)
+            du[k] = h if u[k] + h <= U_MAX_DEG else -h
+            J[:, k] = (static(u + du).joint_ned_m[1:] - st.joint_ned_m[1:]) / du[k]
+        lo, hi = U_MIN_DEG - u, U_MAX_DEG - u
+        base = u - u0  # minimise |u + d - u0|^2 subject to J d = r and the travel
+
+        res = minimize(lambda d, b=base: float(np.sum((b + d) ** 2)), np.zeros(4),
+                       jac=lambda d, b=base: 2.0 * (b + d), method="SLSQP",
+                       bounds=list(zip(lo, hi, strict=True)),
+                       constraints=[{"type": "eq", "fun": lambda d, J=J, r=r: J @ d - r,
+                                     "jac": lambda d, J=J: J}])
+        d = res.x
+        if not res.success or np.linalg.norm(J @ d - r) > 1e-3 * max(1.0, np.linalg.norm(r)):
+            raise InputError(field, (offset_east_m, offset_down_m),
+                             "outside the envelope reachable within the actuator travel "
+                             "(docs/envelope.md)")
+        u = np.clip(u + d, U_MIN_DEG, U_MAX_DEG)
+        st = static(u)
+    if np.linalg.norm(target - st.joint_ned_m[1:]) > 10 * tol_m:
+        raise InputError(field, (offset_east_m, offset_down_m),
+                         "the statics did not converge to this offset within the travel")
+    return u, st
+
+
 __all__ = ["StaticState", "StaticsError", "static_equilibrium", "natural_catenary",
-           "make_aero", "check_airspeed_kias", "natural_joint_position_ned_m"]
+           "make_aero", "check_airspeed_kias", "natural_joint_position_ned_m",
+           "trim_for_offset"]
