@@ -325,8 +325,7 @@ class MpcController:
         self.gust_time_s = None if gust_time_s is None else tuple(float(v) for v in gust_time_s)
         self.model = model
         self.weights = MpcWeights() if weights is None else weights
-        self.gust = gust if gust is not None else linearise_gust_at_drogue(
-            model.plant, model.x_eq, model.u_trim_deg)
+        self.gust = gust if gust is not None else linearise_gust_at_drogue(model)
         self.u0 = np.asarray(model.u_trim_deg, float).copy()
         self._Tm = model.C_pv
         Ti = np.linalg.inv(self._Tm)

@@ -216,7 +216,7 @@ def _hose_models(kias: float, alt_m: float, links: int, struts: int, aero: str, 
                       steady_wind_ned_mps=wind)
     plant = build_plant(cfg)
     model = linearise_hose(plant, catenary_state(plant, st.link_quat, st.drogue_quat, u0), u0)
-    return model, linearise_gust_at_drogue(plant, model.x_eq, u0)
+    return model, linearise_gust_at_drogue(model)
 
 
 def mpc_controller_for(sc: Scenario):
