@@ -57,7 +57,7 @@ from ..dynamics.integrate import state_derivative
 from ..dynamics.plant import PackedPlant
 from ..dynamics.records import DiagView
 from ..errors import InputError, check_positive
-from ..frames import quat_conjugate, quat_multiply, quat_to_dcm
+from ..frames import quat_conjugate, quat_exp, quat_multiply, quat_to_dcm
 from ..paper import U0_DEG
 from .actuators import ActuatorModel
 from .lqr import LqrDesign, augment_with_lag, design_lqr, dlqr, zoh
@@ -100,23 +100,57 @@ class HoseLinearModel:
                           else u_deg)
 
 
+def stuck_state(plant: PackedPlant, x_eq: np.ndarray, phi, w, u_deg=None) -> np.ndarray:
+    """Plant state from the minimal coordinates of the stuck-joint hose-drogue about the
+    equilibrium ``x_eq``, for N links: ``phi`` (N, 2) small rotations [rad] of each link about
+    its body y and z axes (``q_i = q_i,eq (x) exp([0, phi_y, phi_z] / 2)``, the exact
+    exponential map; the spin about the link axis is held by the no-spin constraint), ``w``
+    (N, 2) the link rates [rad/s] (link body y, z), the drogue locked to the last link
+    (``q_d = q_N (x) q_rel``, its rate slaved). The one coordinate map of every stuck-hose
+    linearisation (``linearise_hose``, ``linearise_stuck``, the finer-hose study)."""
+    lay = plant.layout
+    n = plant.n_links
+    phi = np.asarray(phi, float).reshape(n, 2)
+    w = np.asarray(w, float).reshape(n, 2)
+    ql0 = np.asarray(x_eq[lay.q_link], float).reshape(n, 4)
+    qd0 = x_eq[lay.q_drogue]
+    q_rel = quat_multiply(quat_conjugate(ql0[-1]), qd0)
+    ql = np.empty_like(ql0)
+    for i in range(n):
+        ql[i] = quat_multiply(ql0[i], quat_exp(np.array([0.0, phi[i, 0], phi[i, 1]])))
+    qd = quat_multiply(ql[-1], q_rel)
+    om_ned = quat_to_dcm(ql[-1]) @ np.array([0.0, w[-1, 0], w[-1, 1]])
+    om_d = quat_to_dcm(qd).T @ om_ned
+    u = x_eq[lay.u_act] if u_deg is None else np.asarray(u_deg, float)
+    return plant.pack_state(ql, qd, w, om_d, u)
+
+
 def full_state(plant: PackedPlant, x_eq: np.ndarray, xh, u_deg) -> np.ndarray:
     """Plant state from minimal coordinates (module doc), N = 1, drogue locked to the link."""
-    lay = plant.layout
     xh = np.asarray(xh, float).reshape(4)
-    q0 = x_eq[lay.q_link][:4]
-    qd0 = x_eq[lay.q_drogue]
-    q_rel = quat_multiply(quat_conjugate(q0), qd0)
-    phi = np.array([0.0, xh[0], xh[1]])
-    ang = float(np.linalg.norm(phi))
-    dq = np.array([1.0, 0.0, 0.0, 0.0]) if ang == 0.0 else np.concatenate(
-        [[math.cos(ang / 2)], math.sin(ang / 2) * phi / ang])
-    ql = quat_multiply(q0, dq)
-    qd = quat_multiply(ql, q_rel)
-    w_body_link = np.array([0.0, xh[2], xh[3]])
-    om_ned = quat_to_dcm(ql) @ w_body_link
-    om_d = quat_to_dcm(qd).T @ om_ned
-    return plant.pack_state([ql], qd, [xh[2:4]], om_d, np.asarray(u_deg, float))
+    return stuck_state(plant, x_eq, xh[0:2].reshape(1, 2), xh[2:4].reshape(1, 2), u_deg)
+
+
+def linearise_stuck(plant: PackedPlant, x_eq: np.ndarray, h: float = 1e-6) -> np.ndarray:
+    """The (4N, 4N) state matrix of the stuck-joint hose-drogue with N links about the
+    equilibrium ``x_eq`` in the coordinates of :func:`stuck_state`,
+    ``[phi (N x (y, z)) | w (N x (y, z))]``: phi_dot = w at zero rate, the w_dot rows by
+    central differences of the compiled right-hand side (``joint = "stick"``)."""
+    n = plant.n_links
+    lay = plant.layout
+    u = np.asarray(x_eq[lay.u_act], float)
+    m = 2 * n
+    a = np.zeros((2 * m, 2 * m))
+    a[:m, m:] = np.eye(m)
+    for j in range(2 * m):
+        cols = []
+        for sgn in (1.0, -1.0):
+            v = np.zeros(2 * m)
+            v[j] = sgn * h
+            x = stuck_state(plant, x_eq, v[:m].reshape(n, 2), v[m:].reshape(n, 2), u)
+            cols.append(state_derivative(plant, 0.0, x, u, "stick")[0][lay.w_link])
+        a[m:, j] = (cols[0] - cols[1]) / (2.0 * h)
+    return a
 
 
 def _outputs(plant: PackedPlant, x: np.ndarray, u_deg, joint_eq: np.ndarray,

@@ -30,10 +30,10 @@ from typing import Any
 
 import numpy as np
 
-from ..dynamics.integrate import state_derivative
+from ..control.hose_design import linearise_stuck as _linearise_stuck
+from ..control.hose_design import stuck_state
 from ..dynamics.plant import PackedPlant, PlantConfig, build_plant
 from ..errors import InputError
-from ..frames import quat_conjugate, quat_multiply, quat_to_dcm
 
 DEFAULT_LINKS = (1, 2, 5, 10, 20)
 CLOSED_LOOP_LINKS = (1, 5, 20)
@@ -57,42 +57,15 @@ def check_links(links: Sequence[int], field: str = "links") -> tuple[int, ...]:
 
 def state_at(plant: PackedPlant, x0: np.ndarray, th: np.ndarray, w: np.ndarray) -> np.ndarray:
     """Full state from minimal coordinates ``th`` (N, 2) [rad], ``w`` (N, 2) [rad/s] about the
-    rest state ``x0`` (stuck drogue re-attached, its rate slaved to the last link's)."""
-    lay = plant.layout
-    n = plant.n_links
-    s = lay.unpack_state(x0)
-    ql0 = np.array(s["link_quats"])
-    qd0 = np.array(s["drogue_quat"])
-    q_rel = quat_multiply(quat_conjugate(ql0[-1]), qd0)
-    ql = np.empty_like(ql0)
-    for i in range(n):
-        dq = np.array([1.0, 0.0, 0.5 * th[i, 0], 0.5 * th[i, 1]])
-        ql[i] = quat_multiply(ql0[i], dq / np.linalg.norm(dq))
-    qd = quat_multiply(ql[-1], q_rel)
-    c_l, c_d = quat_to_dcm(ql[-1]), quat_to_dcm(qd)
-    w_last_ned = c_l[:, 1] * w[-1, 0] + c_l[:, 2] * w[-1, 1]
-    return plant.pack_state(ql, qd, w, c_d.T @ w_last_ned, s["u_act_deg"])
+    rest state ``x0`` (stuck drogue re-attached, its rate slaved to the last link's): the one
+    map of the stuck-hose linearisations, ``control.hose_design.stuck_state``."""
+    return stuck_state(plant, x0, th, w)
 
 
 def linearise_stuck(plant: PackedPlant, x0: np.ndarray, h: float = FD_STEP) -> np.ndarray:
-    """The (4N, 4N) state matrix of the stuck-joint hose-drogue about the rest state ``x0``
-    in coordinates ``[th (N x (y, z)) | w (N x (y, z))]`` (see the module doc)."""
-    n = plant.n_links
-    lay = plant.layout
-    u = np.asarray(x0[lay.u_act], float)
-    m = 2 * n
-    a = np.zeros((2 * m, 2 * m))
-    a[:m, m:] = np.eye(m)
-    z = np.zeros((n, 2))
-    for j in range(2 * m):
-        cols = []
-        for sgn in (1.0, -1.0):
-            v = np.zeros(2 * m)
-            v[j] = sgn * h
-            x = state_at(plant, x0, v[:m].reshape(n, 2) + z, v[m:].reshape(n, 2) + z)
-            cols.append(state_derivative(plant, 0.0, x, u, "stick")[0][lay.w_link])
-        a[m:, j] = (cols[0] - cols[1]) / (2.0 * h)
-    return a
+    """The (4N, 4N) state matrix about the rest state ``x0`` in coordinates
+    ``[th (N x (y, z)) | w (N x (y, z))]``: ``control.hose_design.linearise_stuck``."""
+    return _linearise_stuck(plant, x0, h)
 
 
 @dataclass(frozen=True)
