@@ -133,3 +133,14 @@ def test_one_home_for_rotations_and_gravity():
         if f.name != "units.py" and "9.80665" in text:
             bad.append(f"{f.relative_to(PKG)}: 9.80665")
     assert not bad, bad
+
+
+def test_kernels_index_the_state_through_its_layout():
+    """The compiled loop reads x through the layout's index functions (dynamics/state.py),
+    not through hand-written `4 * n + 4`-style offsets."""
+    import re
+
+    pat = re.compile(r"\b[2-9] \* \(?n\b")
+    bad = [f"{f}: {m.group(0)}" for f in ("dynamics/chain.py", "dynamics/integrate.py")
+           for m in pat.finditer((PKG / f).read_text())]
+    assert not bad, bad

@@ -46,6 +46,7 @@ from .records import (
     WorkArrays,
     make_work,
 )
+from .state import i_omega_drogue, i_q_drogue, i_u_act, i_w_link
 from .wind import wind_at, wind_at_hose
 
 
@@ -267,10 +268,10 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     L = pp[P_L]
     ml = pp[P_ML]
     g = pp[P_G]
-    iq_d = 4 * n
-    iw = 4 * n + 4
-    iwd = 6 * n + 4
-    iu = 6 * n + 7
+    iq_d = i_q_drogue(n)
+    iw = i_w_link(n, 0)
+    iwd = i_omega_drogue(n)
+    iu = i_u_act(n)
     tmp = w.vec[V_TMP]
     tmp2 = w.vec[V_TMP2]
     tmp3 = w.vec[V_TMP3]
@@ -662,8 +663,8 @@ def mechanical_energy(x, pp, with_gravity):
     jtr = pp[P_JTR]
     for i in range(n):
         dcm_into(x[4 * i:4 * i + 4], c)
-        wy = x[4 * n + 4 + 2 * i]
-        wz = x[4 * n + 4 + 2 * i + 1]
+        wy = x[i_w_link(n, i)]
+        wz = x[i_w_link(n, i) + 1]
         for k in range(3):
             om[k] = c[k, 1] * wy + c[k, 2] * wz
         # link about its upper end P: 1/2 w J_P w + 1/2 m v_P^2 + v_P . (w x s)
@@ -683,8 +684,8 @@ def mechanical_energy(x, pp, with_gravity):
         r[0] += d0
         r[1] += d1
         r[2] += d2
-    dcm_into(x[4 * n:4 * n + 4], c)
-    w = x[6 * n + 4:6 * n + 7]
+    dcm_into(x[i_q_drogue(n):i_q_drogue(n) + 4], c)
+    w = x[i_omega_drogue(n):i_omega_drogue(n) + 3]
     md = pp[P_MD]
     jw = 0.0
     for a in range(3):

@@ -49,6 +49,7 @@ from .records import (
     make_run_settings,
     make_sensor_inputs,
 )
+from .state import i_omega_drogue, i_q_drogue, i_q_link, i_u_act, i_w_link
 
 CONTROL_PERIOD_S = 0.1
 OMEGA_MAX_RAD_S = 100.0  # runaway rate limit for the divergence check
@@ -57,31 +58,31 @@ OMEGA_MAX_RAD_S = 100.0  # runaway rate limit for the divergence check
 @nb.njit(cache=True)
 def _slave_drogue(x, n, q_rel, c_l, c_d, tmp):
     """Stuck joint: q_d = q_last (x) q_rel, drogue rate = the last link's rate."""
-    iq = 4 * (n - 1)
+    iq = i_q_link(n, n - 1)
     qd = quat_multiply(x[iq:iq + 4], q_rel)
     nq = math.sqrt(qd[0] ** 2 + qd[1] ** 2 + qd[2] ** 2 + qd[3] ** 2)
     s = 1.0 / nq if qd[0] >= 0.0 else -1.0 / nq
     for k in range(4):
-        x[4 * n + k] = qd[k] * s
+        x[i_q_drogue(n) + k] = qd[k] * s
     dcm_into(x[iq:iq + 4], c_l)
-    dcm_into(x[4 * n:4 * n + 4], c_d)
-    wy = x[4 * n + 4 + 2 * (n - 1)]
-    wz = x[4 * n + 4 + 2 * (n - 1) + 1]
+    dcm_into(x[i_q_drogue(n):i_q_drogue(n) + 4], c_d)
+    wy = x[i_w_link(n, n - 1)]
+    wz = x[i_w_link(n, n - 1) + 1]
     for k in range(3):
         tmp[k] = c_l[k, 1] * wy + c_l[k, 2] * wz
     for k in range(3):
-        x[6 * n + 4 + k] = c_d[0, k] * tmp[0] + c_d[1, k] * tmp[1] + c_d[2, k] * tmp[2]
+        x[i_omega_drogue(n) + k] = c_d[0, k] * tmp[0] + c_d[1, k] * tmp[1] + c_d[2, k] * tmp[2]
 
 
 @nb.njit(cache=True)
 def _relative_rate(x, n, c_l, c_d, wrel):
     """Drogue rate relative to the last link, NED [rad/s]."""
-    iq = 4 * (n - 1)
-    iwd = 6 * n + 4
+    iq = i_q_link(n, n - 1)
+    iwd = i_omega_drogue(n)
     dcm_into(x[iq:iq + 4], c_l)
-    dcm_into(x[4 * n:4 * n + 4], c_d)
-    wy = x[4 * n + 4 + 2 * (n - 1)]
-    wz = x[4 * n + 4 + 2 * (n - 1) + 1]
+    dcm_into(x[i_q_drogue(n):i_q_drogue(n) + 4], c_d)
+    wy = x[i_w_link(n, n - 1)]
+    wz = x[i_w_link(n, n - 1) + 1]
     for k in range(3):
         wrel[k] = (c_d[k, 0] * x[iwd] + c_d[k, 1] * x[iwd + 1] + c_d[k, 2] * x[iwd + 2]
                    - c_l[k, 1] * wy - c_l[k, 2] * wz)
@@ -90,12 +91,12 @@ def _relative_rate(x, n, c_l, c_d, wrel):
 @nb.njit(cache=True)
 def _relative_quat(x, n, q_rel):
     """q_rel = conj(q_last) (x) q_d."""
-    iq = 4 * (n - 1)
+    iq = i_q_link(n, n - 1)
     qc = np.empty(4)
     qc[0] = x[iq]
     for k in range(1, 4):
         qc[k] = -x[iq + k]
-    r = quat_multiply(qc, x[4 * n:4 * n + 4])
+    r = quat_multiply(qc, x[i_q_drogue(n):i_q_drogue(n) + 4])
     for k in range(4):
         q_rel[k] = r[k]
 
@@ -166,8 +167,8 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
     ap = plant.ap
     n = int(pp[chain.P_N])
     nx = x.size
-    iu = 6 * n + 7
-    iwd = 6 * n + 4
+    iu = i_u_act(n)
+    iwd = i_omega_drogue(n)
     fr = int(pp[chain.P_FRICTION])
     m_s = pp[chain.P_MS]
     umin = ap[chain.A_UMIN]
@@ -385,7 +386,7 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
             return irec
         big = 0.0
         ib = -1
-        for k in range(4 * n + 4, 6 * n + 7):
+        for k in range(i_w_link(n, 0), i_u_act(n)):
             if abs(x[k]) > big:
                 big = abs(x[k])
                 ib = k

@@ -17,7 +17,8 @@ _OWN = ("wind", "chain", "friction", "integrate")
 # the modules whose numba kernels are inlined into the dynamics kernels
 _DEP_GLOBS = ("frames.py", "aero/linear.py", "aero/table.py", "dynamics/actuators.py",
               "flowfield.py", "disturbances/receiver.py", "dynamics/hose_aero.py",
-              "dynamics/jitcache.py", "dynamics/records.py", *(f"dynamics/{m}.py" for m in _OWN))
+              "dynamics/jitcache.py", "dynamics/records.py", "dynamics/state.py",
+              *(f"dynamics/{m}.py" for m in _OWN))
 
 
 def _digest() -> str:

@@ -17,7 +17,46 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
+
+
+# ---- the layout's start indices, compiled (inlined into the kernels) and used by
+# StateLayout below: one definition of where each part of x sits
+@nb.njit(cache=True, inline="always")
+def i_q_link(n: int, i: int) -> int:
+    """Start of link i's quaternion (i = 0 at the tanker)."""
+    return 4 * i
+
+
+@nb.njit(cache=True, inline="always")
+def i_q_drogue(n: int) -> int:
+    """Start of the drogue's quaternion."""
+    return 4 * n
+
+
+@nb.njit(cache=True, inline="always")
+def i_w_link(n: int, i: int) -> int:
+    """Start of link i's rates (omega_y, omega_z)."""
+    return 4 * n + 4 + 2 * i
+
+
+@nb.njit(cache=True, inline="always")
+def i_omega_drogue(n: int) -> int:
+    """Start of the drogue's body rates."""
+    return 6 * n + 4
+
+
+@nb.njit(cache=True, inline="always")
+def i_u_act(n: int) -> int:
+    """Start of the four actuator states."""
+    return 6 * n + 7
+
+
+@nb.njit(cache=True, inline="always")
+def state_size(n: int) -> int:
+    """Length of x for n links."""
+    return 6 * n + 11
 
 
 @dataclass(frozen=True)
@@ -28,30 +67,31 @@ class StateLayout:
 
     @property
     def q_link(self) -> slice:
-        return slice(0, 4 * self.n_links)
+        return slice(i_q_link.py_func(self.n_links, 0), i_q_drogue.py_func(self.n_links))
 
     @property
     def q_drogue(self) -> slice:
-        return slice(4 * self.n_links, 4 * self.n_links + 4)
+        s = i_q_drogue.py_func(self.n_links)
+        return slice(s, s + 4)
 
     @property
     def w_link(self) -> slice:
-        s = 4 * self.n_links + 4
+        s = i_w_link.py_func(self.n_links, 0)
         return slice(s, s + 2 * self.n_links)
 
     @property
     def omega_drogue(self) -> slice:
-        s = 6 * self.n_links + 4
+        s = i_omega_drogue.py_func(self.n_links)
         return slice(s, s + 3)
 
     @property
     def u_act(self) -> slice:
-        s = 6 * self.n_links + 7
+        s = i_u_act.py_func(self.n_links)
         return slice(s, s + 4)
 
     @property
     def size(self) -> int:
-        return 6 * self.n_links + 11
+        return state_size.py_func(self.n_links)
 
     @property
     def state_names(self) -> tuple[str, ...]:
