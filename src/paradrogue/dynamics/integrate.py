@@ -114,6 +114,172 @@ def _normalize_quats(x, n):
             x[4 * i + k] *= s
 
 
+@nb.njit(cache=True, inline="always")
+def _filter_sample(ks, kf_init, diag, sens, xh, t_sens):
+    """run_kernel step (sensors on, docs/estimation.md): sensor sample ``ks`` of the joint's
+    east/down position (and velocity) plus its pre-generated errors, and the steady-state
+    filter update with the sample that arrives now (the latency applied). Returns whether
+    the filter is initialised."""
+    y_hist = sens.y_hist
+    s_lat = sens.ints[2]
+    s_velm = sens.ints[3]
+    s_gain = sens.gain
+    for a in range(2):
+        y_hist[ks, a] = diag[chain.D_RJ + 1 + a] + sens.position_m[ks, a]
+        y_hist[ks, 2 + a] = diag[chain.D_VJ + 1 + a] + sens.velocity_mps[ks, a]
+    j = ks - s_lat  # the sample whose measurement arrives now
+    if j == 0 or (j > 0 and kf_init == 0):
+        for a in range(2):
+            xh[a] = y_hist[j, a]
+            xh[2 + a] = y_hist[j, 2 + a] if s_velm == 1 else 0.0
+        kf_init = 1
+    elif j > 0:
+        for a in range(2):
+            pp_ = xh[a] + t_sens * xh[2 + a]
+            vp_ = xh[2 + a]
+            ip_ = y_hist[j, a] - pp_
+            iv_ = (y_hist[j, 2 + a] - vp_) if s_velm == 1 else 0.0
+            xh[a] = pp_ + s_gain[a, 0, 0] * ip_ + s_gain[a, 0, 1] * iv_
+            xh[2 + a] = vp_ + s_gain[a, 1, 0] * ip_ + s_gain[a, 1, 1] * iv_
+    return kf_init
+
+
+@nb.njit(cache=True, inline="always")
+def _regulator_command(x, iu, z, nzl, n_int, ie, t_ctrl, ctrl, ucmd):
+    """run_kernel step: the regulator's command ``u_cmd = clip(u_trim - K z)`` (the
+    controller's travel and, lqr-ff-lag, the lead over the actuator), with the integrals of
+    e_E, e_D in ``ie`` (rectangle rule) frozen by any binding clip (conditional integration)."""
+    K = ctrl.K
+    u_trim = ctrl.u_trim
+    nz = K.shape[1]
+    lead_lim = ctrl.c_lim[0]
+    cmin = ctrl.c_lim[1]
+    cmax = ctrl.c_lim[2]
+    if n_int == 2:  # integrate e (rectangle rule at the sample), then feed back
+        z[nzl] = ie[0] + t_ctrl * z[0]
+        z[nzl + 1] = ie[1] + t_ctrl * z[1]
+    sat = 0
+    for j in range(4):
+        s_ = u_trim[j]
+        for k in range(nz):
+            s_ -= K[j, k] * z[k]
+        lo, hi = cmin, cmax
+        if lead_lim > 0.0:  # rate-aware: lead over the actuator within the limit
+            lo, hi = max(cmin, x[iu + j] - lead_lim), min(cmax, x[iu + j] + lead_lim)
+        if s_ < lo or s_ > hi:
+            sat = 1
+        ucmd[j] = min(hi, max(lo, s_))
+    if n_int == 2:
+        if sat == 0:
+            ie[0] = z[nzl]
+            ie[1] = z[nzl + 1]
+        else:  # anti-windup (conditional integration): a saturated command
+            z[nzl] = ie[0]  # freezes both integrals at their previous values
+            z[nzl + 1] = ie[1]
+            for j in range(4):
+                s_ = u_trim[j]
+                for k in range(nz):
+                    s_ -= K[j, k] * z[k]
+                lo, hi = cmin, cmax
+                if lead_lim > 0.0:
+                    lo = max(cmin, x[iu + j] - lead_lim)
+                    hi = min(cmax, x[iu + j] + lead_lim)
+                ucmd[j] = min(hi, max(lo, s_))
+
+
+@nb.njit(cache=True, inline="always")
+def _rk4_step(t, dt, x, ucmd, locked, fk, e, plant, w, k1, k2, k3, k4, xs):
+    """run_kernel step: one classical RK4 step of ``x`` (k1 already evaluated at ``t``),
+    the command held, the joint mode and the slip direction frozen over the step."""
+    nx = x.size
+    h2 = 0.5 * dt
+    for k in range(nx):
+        xs[k] = x[k] + h2 * k1[k]
+    rhs_kernel(t + h2, xs, ucmd, locked, fk, e, plant, w, k2)
+    for k in range(nx):
+        xs[k] = x[k] + h2 * k2[k]
+    rhs_kernel(t + h2, xs, ucmd, locked, fk, e, plant, w, k3)
+    for k in range(nx):
+        xs[k] = x[k] + dt * k3[k]
+    rhs_kernel(t + dt, xs, ucmd, locked, fk, e, plant, w, k4)
+    for k in range(nx):
+        x[k] += dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
+
+
+@nb.njit(cache=True, inline="always")
+def _record_sample(out, irec, t, x, ucmd, z, mode, diag):
+    """run_kernel step: record sample ``irec`` (time, state, command, the controller's
+    z[0:8], joint mode, diagnostics)."""
+    out.t_out[irec] = t
+    for k in range(x.size):
+        out.x_out[irec, k] = x[k]
+    for j in range(4):
+        out.uc_out[irec, j] = ucmd[j]
+    for j in range(8):
+        out.z_out[irec, j] = z[j]
+    out.mode_out[irec] = mode
+    for k in range(chain.D_SIZE):
+        out.d_out[irec, k] = diag[k]
+
+
+@nb.njit(cache=True, inline="always")
+def _joint_after_step(t, x, ucmd, mode, fr, fk, e, m_s, plant, w, q_rel, c_l, c_d, tmp, wrel,
+                      hold, xs, kw):
+    """run_kernel step: the ball joint after an RK4 step: a stuck drogue re-attached exactly;
+    a slipping one sticks if its relative rate reversed and the holding moment it would need
+    is <= M_s (else the slip direction for the next step). Returns the mode."""
+    n = int(plant.pp[chain.P_N])
+    diag = w.diag
+    if mode == MODE_STICK:
+        _slave_drogue(x, n, q_rel, c_l, c_d, tmp)
+    elif fr == 2:
+        _relative_rate(x, n, c_l, c_d, wrel)  # at the end of the step (NED)
+        if rate_reversed(wrel, e):
+            for k in range(x.size):
+                xs[k] = x[k]
+            _relative_quat(xs, n, q_rel)
+            _slave_drogue(xs, n, q_rel, c_l, c_d, tmp)
+            rhs_kernel(t, xs, ucmd, 1, fk, e, plant, w, kw)
+            for k in range(3):
+                hold[k] = diag[chain.D_JOINT_M + k]
+            if restick_check(hold, m_s):
+                mode = MODE_STICK
+                for k in range(x.size):
+                    x[k] = xs[k]
+            else:
+                slip_direction(wrel, hold, e)
+        else:
+            slip_direction(wrel, hold, e)
+    return mode
+
+
+@nb.njit(cache=True, inline="always")
+def _diverged(x, n, pp, ke_max, step, status):
+    """run_kernel step: the divergence check (non-finite state, runaway rate, runaway
+    kinetic energy); fills ``status`` [code, step, channel] and returns True on one."""
+    bad = -1
+    for k in range(x.size):
+        if not math.isfinite(x[k]):
+            bad = k
+            break
+    if bad >= 0:
+        status[0], status[1], status[2] = 1, step + 1, bad
+        return True
+    big = 0.0
+    ib = -1
+    for k in range(i_w_link(n, 0), i_u_act(n)):
+        if abs(x[k]) > big:
+            big = abs(x[k])
+            ib = k
+    if big > OMEGA_MAX_RAD_S:
+        status[0], status[1], status[2] = 2, step + 1, ib
+        return True
+    if ke_max > 0.0 and mechanical_energy(x, pp, False) > ke_max:
+        status[0], status[1], status[2] = 3, step + 1, ib
+        return True
+    return False
+
+
 @nb.njit(cache=True)
 def run_kernel(x, run, ctrl, sens, plant, w, out):
     """Integrate ``run.n_steps`` from state ``x`` (modified in place). Records every
@@ -149,19 +315,8 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
     u_trim = ctrl.u_trim
     r_ref = ctrl.r_ref
     alpha_ref = ctrl.alpha_ref
-    c_lim = ctrl.c_lim
     s_int = sens.ints
-    s_gain = sens.gain
-    s_pos = sens.position_m
-    s_vel = sens.velocity_mps
     s_ctl = sens.control
-    y_hist = sens.y_hist
-    t_out = out.t_out
-    x_out = out.x_out
-    uc_out = out.uc_out
-    mode_out = out.mode_out
-    d_out = out.d_out
-    z_out = out.z_out
     status = out.status
     pp = plant.pp
     ap = plant.ap
@@ -192,16 +347,11 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
     z = np.zeros(nz)
     n_int = 2 if (nz == 10 or nz == 14) else 0  # integrals of e_E, e_D last in z
     nzl = nz - n_int  # 8 or 12: z without the integrals
-    ie_e = 0.0
-    ie_d = 0.0
-    lead_lim = c_lim[0]
-    cmin = c_lim[1]
-    cmax = c_lim[2]
+    ie = np.zeros(2)  # the integrals of e_E, e_D [m s]
     t_ctrl = n_ctrl * dt
     s_on = s_int[0]
     n_sens = max(s_int[1], 1)
     s_lat = s_int[2]
-    s_velm = s_int[3]
     t_sens = n_sens * dt
     ks = 0  # sensor samples taken
     kc = 0  # control samples taken
@@ -228,23 +378,7 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
         # ---- sensor sample and filter (beyond the paper; off: perfect measurements) ----
         if s_on == 1 and step % n_sens == 0:
             rhs_kernel(t, x, ucmd, locked, fk, e, plant, w, k1)
-            for a in range(2):
-                y_hist[ks, a] = diag[chain.D_RJ + 1 + a] + s_pos[ks, a]
-                y_hist[ks, 2 + a] = diag[chain.D_VJ + 1 + a] + s_vel[ks, a]
-            j = ks - s_lat  # the sample whose measurement arrives now
-            if j == 0 or (j > 0 and kf_init == 0):
-                for a in range(2):
-                    xh[a] = y_hist[j, a]
-                    xh[2 + a] = y_hist[j, 2 + a] if s_velm == 1 else 0.0
-                kf_init = 1
-            elif j > 0:
-                for a in range(2):
-                    pp_ = xh[a] + t_sens * xh[2 + a]
-                    vp_ = xh[2 + a]
-                    ip_ = y_hist[j, a] - pp_
-                    iv_ = (y_hist[j, 2 + a] - vp_) if s_velm == 1 else 0.0
-                    xh[a] = pp_ + s_gain[a, 0, 0] * ip_ + s_gain[a, 0, 1] * iv_
-                    xh[2 + a] = vp_ + s_gain[a, 1, 0] * ip_ + s_gain[a, 1, 1] * iv_
+            kf_init = _filter_sample(ks, kf_init, diag, sens, xh, t_sens)
             ks += 1
         # ---- controller sample (ZOH) ----
         if ctrl_on == 1 and step % n_ctrl == 0:
@@ -274,36 +408,7 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
                 kc += 1
             for j in range(8, nzl):
                 z[j] = x[iu + j - 8] - u_trim[j - 8]
-            if n_int == 2:  # integrate e (rectangle rule at the sample), then feed back
-                z[nzl] = ie_e + t_ctrl * z[0]
-                z[nzl + 1] = ie_d + t_ctrl * z[1]
-            sat = 0
-            for j in range(4):
-                s_ = u_trim[j]
-                for k in range(nz):
-                    s_ -= K[j, k] * z[k]
-                lo, hi = cmin, cmax
-                if lead_lim > 0.0:  # rate-aware: lead over the actuator within the limit
-                    lo, hi = max(cmin, x[iu + j] - lead_lim), min(cmax, x[iu + j] + lead_lim)
-                if s_ < lo or s_ > hi:
-                    sat = 1
-                ucmd[j] = min(hi, max(lo, s_))
-            if n_int == 2:
-                if sat == 0:
-                    ie_e = z[nzl]
-                    ie_d = z[nzl + 1]
-                else:  # anti-windup (conditional integration): a saturated command
-                    z[nzl] = ie_e  # freezes both integrals at their previous values
-                    z[nzl + 1] = ie_d
-                    for j in range(4):
-                        s_ = u_trim[j]
-                        for k in range(nz):
-                            s_ -= K[j, k] * z[k]
-                        lo, hi = cmin, cmax
-                        if lead_lim > 0.0:
-                            lo = max(cmin, x[iu + j] - lead_lim)
-                            hi = min(cmax, x[iu + j] + lead_lim)
-                        ucmd[j] = min(hi, max(lo, s_))
+            _regulator_command(x, iu, z, nzl, n_int, ie, t_ctrl, ctrl, ucmd)
             if tau <= 0.0:
                 for j in range(4):
                     x[iu + j] = ucmd[j]
@@ -323,78 +428,22 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
                 rhs_kernel(t, x, ucmd, locked, fk, e, plant, w, k1)
         # ---- record ----
         if step % rec_every == 0 or step == n_steps:
-            t_out[irec] = t
-            for k in range(nx):
-                x_out[irec, k] = x[k]
-            for j in range(4):
-                uc_out[irec, j] = ucmd[j]
-            for j in range(8):
-                z_out[irec, j] = z[j]
-            mode_out[irec] = mode
-            for k in range(chain.D_SIZE):
-                d_out[irec, k] = diag[k]
+            _record_sample(out, irec, t, x, ucmd, z, mode, diag)
             irec += 1
         if step == n_steps:
             break
         # ---- RK4 ----
-        h2 = 0.5 * dt
-        for k in range(nx):
-            xs[k] = x[k] + h2 * k1[k]
-        rhs_kernel(t + h2, xs, ucmd, locked, fk, e, plant, w, k2)
-        for k in range(nx):
-            xs[k] = x[k] + h2 * k2[k]
-        rhs_kernel(t + h2, xs, ucmd, locked, fk, e, plant, w, k3)
-        for k in range(nx):
-            xs[k] = x[k] + dt * k3[k]
-        rhs_kernel(t + dt, xs, ucmd, locked, fk, e, plant, w, k4)
-        for k in range(nx):
-            x[k] += dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
+        _rk4_step(t, dt, x, ucmd, locked, fk, e, plant, w, k1, k2, k3, k4, xs)
         t = t0 + (step + 1) * dt
         _normalize_quats(x, n)
         for j in range(4):
             x[iu + j] = min(umax, max(umin, x[iu + j]))
         if js >= 0 and t >= ap[chain.A_STUCK_T]:
             x[iu + js] = ap[chain.A_STUCK_VAL]
-        if mode == MODE_STICK:
-            _slave_drogue(x, n, q_rel, c_l, c_d, tmp)
-        elif fr == 2:
-            _relative_rate(x, n, c_l, c_d, wrel)  # at the end of the step (NED)
-            if rate_reversed(wrel, e):
-                for k in range(nx):
-                    xs[k] = x[k]
-                _relative_quat(xs, n, q_rel)
-                _slave_drogue(xs, n, q_rel, c_l, c_d, tmp)
-                rhs_kernel(t, xs, ucmd, 1, fk, e, plant, w, k2)
-                for k in range(3):
-                    hold[k] = diag[chain.D_JOINT_M + k]
-                if restick_check(hold, m_s):
-                    mode = MODE_STICK
-                    for k in range(nx):
-                        x[k] = xs[k]
-                else:
-                    slip_direction(wrel, hold, e)
-            else:
-                slip_direction(wrel, hold, e)
+        mode = _joint_after_step(t, x, ucmd, mode, fr, fk, e, m_s, plant, w, q_rel, c_l, c_d,
+                                 tmp, wrel, hold, xs, k2)
         # ---- divergence ----
-        bad = -1
-        for k in range(nx):
-            if not math.isfinite(x[k]):
-                bad = k
-                break
-        if bad >= 0:
-            status[0], status[1], status[2] = 1, step + 1, bad
-            return irec
-        big = 0.0
-        ib = -1
-        for k in range(i_w_link(n, 0), i_u_act(n)):
-            if abs(x[k]) > big:
-                big = abs(x[k])
-                ib = k
-        if big > OMEGA_MAX_RAD_S:
-            status[0], status[1], status[2] = 2, step + 1, ib
-            return irec
-        if ke_max > 0.0 and mechanical_energy(x, pp, False) > ke_max:
-            status[0], status[1], status[2] = 3, step + 1, ib
+        if _diverged(x, n, pp, ke_max, step, status):
             return irec
     # the mode after the last RK4 step, before the final sample's breakaway test: a call that
     # continues from x repeats that test with its own command (dynamics.loop segments)
