@@ -230,21 +230,58 @@ def _inv_sym(m, k, out):
         out[2, 2] = (m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]) / det
 
 
-@nb.njit(cache=True, inline="always")
-def _kinematics(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
-    """rhs_kernel step: kinematics: attitudes, joint positions and velocities."""
+@nb.njit(cache=True)
+def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
+    """State derivative ``xdot`` of the plant (see module doc and ``state.StateLayout``).
+
+    ``locked`` 1: the ball joint sticks (drogue rigid with the last link); 0: free, with the
+    friction couple ``fric_kind`` (FRIC_NONE / FRIC_VISCOUS / FRIC_KINETIC with unit
+    direction ``e_slip`` (NED) of the relative rate: moment on the drogue -M_k e_slip).
+    ``plant`` a :class:`~paradrogue.dynamics.records.PlantArrays`, ``w`` a
+    :class:`~paradrogue.dynamics.records.WorkArrays` (``w.diag`` receives the diagnostics)."""
     pp = plant.pp
+    ap = plant.ap
+    wp = plant.wp
+    gust = plant.gust
+    fbp = plant.fbp
     C = w.C
     om = w.om
     rj = w.rj
     vj = w.vj
+    F = w.F
+    T = w.T
+    mb = w.mb
+    sb = w.sb
+    JP = w.JP
     d = w.d
+    A = w.A
+    B = w.B
+    Minv = w.Minv
+    SG = w.SG
+    Sh = w.Sh
+    S = w.S
+    kap = w.kap
+    acc = w.acc
+    alp = w.alp
+    diag = w.diag
     n = int(pp[P_N])
     L = pp[P_L]
+    ml = pp[P_ML]
+    g = pp[P_G]
     iq_d = i_q_drogue(n)
     iw = i_w_link(n, 0)
     iwd = i_omega_drogue(n)
+    iu = i_u_act(n)
     tmp = w.vec[V_TMP]
+    tmp2 = w.vec[V_TMP2]
+    tmp3 = w.vec[V_TMP3]
+    rpos = w.vec[V_RPOS]
+    wind = w.vec[V_WIND]
+    vrel = w.vec[V_VREL]
+    ax = w.vec[V_AX]
+    rpt = w.vec[V_RPT]
+    fpt = w.vec[V_FPT]
+    # ---- kinematics: attitudes, joint positions and velocities ----
     rj[0, 0] = 0.0
     rj[0, 1] = 0.0
     rj[0, 2] = 0.0
@@ -270,36 +307,7 @@ def _kinematics(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
             om[n, k] = om[n - 1, k]
     else:
         _mv(cd_, x[iwd:iwd + 3], om[n])
-
-
-@nb.njit(cache=True, inline="always")
-def _link_loads(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
-    """rhs_kernel step: applied loads on the links, about each link's upper joint."""
-    pp = plant.pp
-    wp = plant.wp
-    gust = plant.gust
-    fbp = plant.fbp
-    C = w.C
-    om = w.om
-    rj = w.rj
-    vj = w.vj
-    F = w.F
-    T = w.T
-    mb = w.mb
-    sb = w.sb
-    JP = w.JP
-    n = int(pp[P_N])
-    L = pp[P_L]
-    ml = pp[P_ML]
-    g = pp[P_G]
-    tmp = w.vec[V_TMP]
-    tmp3 = w.vec[V_TMP3]
-    rpos = w.vec[V_RPOS]
-    wind = w.vec[V_WIND]
-    vrel = w.vec[V_VREL]
-    ax = w.vec[V_AX]
-    rpt = w.vec[V_RPT]
-    fpt = w.vec[V_FPT]
+    # ---- applied loads on the links, about each link's upper joint ----
     jax = pp[P_JAX]
     jtr = pp[P_JTR]
     gp = 0.5 * L / math.sqrt(3.0)
@@ -336,31 +344,7 @@ def _link_loads(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
                 for k in range(3):
                     F[i, k] += fpt[k]
                     T[i, k] += tmp[k]
-
-
-@nb.njit(cache=True, inline="always")
-def _drogue_loads(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
-    """rhs_kernel step: drogue loads about the ball joint."""
-    pp = plant.pp
-    wp = plant.wp
-    gust = plant.gust
-    fbp = plant.fbp
-    C = w.C
-    om = w.om
-    rj = w.rj
-    vj = w.vj
-    diag = w.diag
-    n = int(pp[P_N])
-    g = pp[P_G]
-    iu = i_u_act(n)
-    tmp = w.vec[V_TMP]
-    tmp2 = w.vec[V_TMP2]
-    tmp3 = w.vec[V_TMP3]
-    rpos = w.vec[V_RPOS]
-    wind = w.vec[V_WIND]
-    vrel = w.vec[V_VREL]
-    rpt = w.vec[V_RPT]
-    cd_ = C[n]
+    # ---- drogue loads about the ball joint ----
     md = pp[P_MD]
     jd_b = w.mat[M_JD_B]
     for a in range(3):
@@ -424,27 +408,7 @@ def _drogue_loads(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     diag[D_QBAR] = qbar
     for k in range(6):
         diag[D_AERO + k] = a6[k]
-
-
-@nb.njit(cache=True, inline="always")
-def _joint(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
-    """rhs_kernel step: joint: merge (locked) or friction couple (free)."""
-    pp = plant.pp
-    om = w.om
-    F = w.F
-    T = w.T
-    mb = w.mb
-    sb = w.sb
-    JP = w.JP
-    d = w.d
-    diag = w.diag
-    n = int(pp[P_N])
-    tmp = w.vec[V_TMP]
-    md = pp[P_MD]
-    sd = w.vec[V_SD]
-    fd = w.vec[V_FD]
-    td = w.vec[V_TD]
-    jd = w.mat[M_JD]
+    # ---- joint: merge (locked) or friction couple (free) ----
     wrel = w.vec[V_WREL]
     for k in range(3):
         wrel[k] = om[n, k] - om[n - 1, k]
@@ -494,31 +458,7 @@ def _joint(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
             diag[D_JOINT_M + k] = mfr[k]
             for b in range(3):
                 JP[n, k, b] = jd[k, b]
-    return nbod
-
-
-@nb.njit(cache=True, inline="always")
-def _backward_pass(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot, nbod):
-    """rhs_kernel step: backward pass."""
-    pp = plant.pp
-    C = w.C
-    om = w.om
-    F = w.F
-    T = w.T
-    mb = w.mb
-    sb = w.sb
-    JP = w.JP
-    d = w.d
-    A = w.A
-    B = w.B
-    Minv = w.Minv
-    SG = w.SG
-    Sh = w.Sh
-    S = w.S
-    kap = w.kap
-    n = int(pp[P_N])
-    tmp = w.vec[V_TMP]
-    tmp2 = w.vec[V_TMP2]
+    # ---- backward pass ----
     for k in range(3):
         B[nbod, k] = 0.0
         for b in range(3):
@@ -619,26 +559,7 @@ def _backward_pass(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot, nbod)
                 for q_ in range(kdof):
                     s_ += SG[i, p_, a] * Ms[p_, q_] * Sh[i, q_]
             B[i, a] = -s_ + tmp2[a] + tmp[a] + bc[a] - F[i, a]
-
-
-@nb.njit(cache=True, inline="always")
-def _forward_pass(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot, nbod):
-    """rhs_kernel step: forward pass."""
-    pp = plant.pp
-    d = w.d
-    A = w.A
-    B = w.B
-    Minv = w.Minv
-    SG = w.SG
-    Sh = w.Sh
-    S = w.S
-    kap = w.kap
-    acc = w.acc
-    alp = w.alp
-    diag = w.diag
-    n = int(pp[P_N])
-    iw = i_w_link(n, 0)
-    tmp = w.vec[V_TMP]
+    # ---- forward pass ----
     acc[0, 0] = 0.0
     acc[0, 1] = 0.0
     acc[0, 2] = 0.0
@@ -673,27 +594,7 @@ def _forward_pass(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot, nbod):
             acc[i + 1, k] = pv[k] + tmp[k] + kap[i, k]
     diag[D_TENSION] = math.sqrt(diag[D_TANKER_F] ** 2 + diag[D_TANKER_F + 1] ** 2
                                 + diag[D_TANKER_F + 2] ** 2)
-
-
-@nb.njit(cache=True, inline="always")
-def _drogue_rates(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
-    """rhs_kernel step: drogue: rate derivative, joint force and moment."""
-    pp = plant.pp
-    C = w.C
-    om = w.om
-    acc = w.acc
-    alp = w.alp
-    diag = w.diag
-    n = int(pp[P_N])
-    iwd = i_omega_drogue(n)
-    tmp = w.vec[V_TMP]
-    tmp2 = w.vec[V_TMP2]
-    cd_ = C[n]
-    md = pp[P_MD]
-    sd = w.vec[V_SD]
-    fd = w.vec[V_FD]
-    td = w.vec[V_TD]
-    jd = w.mat[M_JD]
+    # ---- drogue: rate derivative, joint force and moment ----
     pj = acc[n]
     if locked == 1:
         al = alp[n - 1]
@@ -726,19 +627,7 @@ def _drogue_rates(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     _cross(wl, wxs, wwxs)
     for k in range(3):
         diag[D_JOINT_F + k] = md * pj[k] + axs[k] + wwxs[k] - fd[k]
-
-
-@nb.njit(cache=True, inline="always")
-def _quaternion_kinematics(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
-    """rhs_kernel step: quaternion kinematics."""
-    pp = plant.pp
-    C = w.C
-    om = w.om
-    n = int(pp[P_N])
-    iq_d = i_q_drogue(n)
-    iw = i_w_link(n, 0)
-    tmp = w.vec[V_TMP]
-    cd_ = C[n]
+    # ---- quaternion kinematics ----
     for i in range(n):
         tmp[0] = 0.0
         tmp[1] = x[iw + 2 * i]
@@ -747,15 +636,7 @@ def _quaternion_kinematics(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdo
                         xdot[i_q_link(n, i):i_q_link(n, i) + 4])
     _mtv(cd_, om[n], tmp)
     quat_derivative(x[iq_d:iq_d + 4], tmp, xdot[iq_d:iq_d + 4])
-
-
-@nb.njit(cache=True, inline="always")
-def _actuators(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
-    """rhs_kernel step: actuators (Eq. 22)."""
-    pp = plant.pp
-    ap = plant.ap
-    n = int(pp[P_N])
-    iu = i_u_act(n)
+    # ---- actuators (Eq. 22) ----
     tau = ap[A_TAU]
     for j in range(4):
         if tau > 0.0:
@@ -765,26 +646,6 @@ def _actuators(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     js = int(ap[A_STUCK_IDX])
     if js >= 0 and t >= ap[A_STUCK_T]:
         xdot[iu + js] = 0.0
-
-
-@nb.njit(cache=True)
-def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
-    """State derivative ``xdot`` of the plant (see module doc and ``state.StateLayout``).
-
-    ``locked`` 1: the ball joint sticks (drogue rigid with the last link); 0: free, with the
-    friction couple ``fric_kind`` (FRIC_NONE / FRIC_VISCOUS / FRIC_KINETIC with unit
-    direction ``e_slip`` (NED) of the relative rate: moment on the drogue -M_k e_slip).
-    ``plant`` a :class:`~paradrogue.dynamics.records.PlantArrays`, ``w`` a
-    :class:`~paradrogue.dynamics.records.WorkArrays` (``w.diag`` receives the diagnostics)."""
-    _kinematics(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot)
-    _link_loads(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot)
-    _drogue_loads(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot)
-    nbod = _joint(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot)
-    _backward_pass(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot, nbod)
-    _forward_pass(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot, nbod)
-    _drogue_rates(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot)
-    _quaternion_kinematics(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot)
-    _actuators(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot)
 
 
 @nb.njit(cache=True)
