@@ -99,17 +99,13 @@ def linearize(scenario: Scenario | str | Path, model: str = "hose"):
 
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     if model == "hose":
-        from .scenarios.build import _hose_models
+        from .scenarios.build import _nominal_hose_model, nominal_plant_key
 
-        j = sc.joint
-        from .units import IN_M, LBF_N
-
-        hm, _ = _hose_models(sc.flight.airspeed_kias, sc.flight.altitude_m, sc.hose.links,
-                             sc.drogue.struts, sc.drogue.aero, sc.hose.full_of_fuel,
-                             sc.hose.cd_normal, sc.hose.cf_tangent,
-                             tuple(sc.wind.steady_ned_mps),
-                             (j.model, j.mu_static, j.mu_kinetic, j.ball_radius_in * IN_M,
-                              j.preload_lbf * LBF_N, j.b_f_Nms_rad))
+        if sc.hose.links != 1:
+            raise InputError("hose.links", sc.hose.links, "linearize(model='hose') "
+                             "linearises the N = 1 hose-drogue (one link with the stuck "
+                             "drogue)")
+        hm = _nominal_hose_model(*nominal_plant_key(sc))
         return _control().ss(hm.A, hm.B, hm.C, hm.D, states=list(HOSE_STATE_NAMES),
                              inputs=[f"du{k}" for k in range(1, 5)], outputs=list(Z_NAMES),
                              name=f"{sc.name}-hose-drogue")

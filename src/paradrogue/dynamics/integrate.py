@@ -550,16 +550,12 @@ def divergence_message(status: np.ndarray, x: np.ndarray, layout, t0_s: float, d
     return f"simulation diverged at t = {t_fail:.3f} s: {what[int(status[0])]}"
 
 
-def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM_DT_S,
-        u_open_deg=None, controller: ControllerSpec | None = None, record_every: int = 1,
-        stick_at_start: bool = True, t0_s: float = 0.0, ke_max_J: float | None = None,
-        work: Work | None = None) -> RawRun:
-    """Integrate the plant from ``x0`` for ``duration_s`` (fixed-step RK4, ``dt_s``).
-
-    ``u_open_deg`` (4,) fixed commands (default: the state's actuator angles). ``controller``
-    closes the loop. Raises :class:`DivergenceError` naming the time and the state channel."""
-    from ..paper import U0_DEG
-
+def check_run_inputs(plant: PackedPlant, x0, duration_s: float, dt_s: float,
+                     record_every: int, t0_s: float = 0.0
+                     ) -> tuple[float, int, int, np.ndarray]:
+    """(dt, n_steps, record_every, a copy of x0) of a run, checked: positive step and
+    duration, the duration a multiple of the step, record_every >= 1, x0 of the layout's size
+    and finite (a DivergenceError naming the channel otherwise)."""
     dt = check_positive("run.dt_s", dt_s, "s")
     dur = check_positive("run.duration_s", duration_s, "s")
     n_steps = int(round(dur / dt))
@@ -576,6 +572,21 @@ def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM
     if bad.size:
         raise DivergenceError(f"t = {t0_s:.3f} s: initial state {lay.state_names[bad[0]]} "
                               f"is {x[bad[0]]}")
+    return dt, n_steps, rec, x
+
+
+def run(plant: PackedPlant, x0: np.ndarray, duration_s: float, dt_s: float = SIM_DT_S,
+        u_open_deg=None, controller: ControllerSpec | None = None, record_every: int = 1,
+        stick_at_start: bool = True, t0_s: float = 0.0, ke_max_J: float | None = None,
+        work: Work | None = None) -> RawRun:
+    """Integrate the plant from ``x0`` for ``duration_s`` (fixed-step RK4, ``dt_s``).
+
+    ``u_open_deg`` (4,) fixed commands (default: the state's actuator angles). ``controller``
+    closes the loop. Raises :class:`DivergenceError` naming the time and the state channel."""
+    from ..paper import U0_DEG
+
+    dt, n_steps, rec, x = check_run_inputs(plant, x0, duration_s, dt_s, record_every, t0_s)
+    lay = plant.layout
     u_open = x[lay.u_act].copy() if u_open_deg is None else np.asarray(u_open_deg, float)
     if controller is None:
         K = np.zeros((4, 8))

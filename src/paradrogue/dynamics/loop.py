@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from ..errors import DivergenceError, InputError, check_positive
+from ..errors import DivergenceError, InputError
 from ..paper import SIM_DT_S
 from ..protocols import ControllerContext, Measurement
 from . import chain
@@ -33,6 +33,7 @@ from .integrate import (
     RawRun,
     call_rhs,
     call_run_kernel,
+    check_run_inputs,
     divergence_message,
     kinetic_energy_limit,
     sensors_off_arrays,
@@ -156,11 +157,7 @@ def run_with_controller(plant: PackedPlant, x0: np.ndarray, duration_s: float,
     -------
     RawRun, as :func:`paradrogue.dynamics.integrate.run` (``z_ctrl`` None).
     """
-    dt = check_positive("run.dt_s", dt_s, "s")
-    dur = check_positive("run.duration_s", duration_s, "s")
-    n_steps = int(round(dur / dt))
-    if abs(n_steps * dt - dur) > 1e-9 * max(1.0, dur):
-        raise InputError("run.duration_s", duration_s, f"must be a multiple of dt_s = {dt}")
+    dt, n_steps, rec, x = check_run_inputs(plant, x0, duration_s, dt_s, record_every, t0_s)
     period = getattr(controller, "period_s", None)
     try:
         period = float(period)
@@ -173,17 +170,7 @@ def run_with_controller(plant: PackedPlant, x0: np.ndarray, duration_s: float,
     if not callable(getattr(controller, "step", None)):
         raise InputError("controller", type(controller).__name__,
                          "needs a step(t_s, meas) -> u_cmd_deg method")
-    rec = int(record_every)
-    if rec < 1:
-        raise InputError("run.record_every", record_every, "must be >= 1")
     lay = plant.layout
-    x = np.array(x0, dtype=float).reshape(-1).copy()
-    if x.size != lay.size:
-        raise InputError("x0", x.size, f"state must have {lay.size} entries")
-    if not np.all(np.isfinite(x)):
-        bad = int(np.flatnonzero(~np.isfinite(x))[0])
-        raise DivergenceError(f"t = {t0_s:.3f} s: initial state {lay.state_names[bad]} is "
-                              f"{x[bad]}")
     ref = np.asarray(ctx.reference_ned_m, dtype=float).reshape(3)
     u_min, u_max = plant.param("u_min_deg"), plant.param("u_max_deg")  # travel
     u_cmd = x[lay.u_act].copy() if u_init_deg is None else \

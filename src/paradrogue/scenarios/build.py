@@ -140,13 +140,10 @@ def _hose_regulator(design: str, kias: float, alt_m: float, links: int, struts: 
                     gust_time_s: tuple = (1.0, 1.0, 1.0)):
     from ..control.hose_design import (
         HoseWeights,
-        catenary_state,
         design_hose_ff,
         design_hose_regulator,
         ff_position_tolerance_m,
-        linearise_hose,
     )
-    from ..dynamics.trim import static_equilibrium
 
     if links != 1:
         raise InputError("hose.links", links, f"design '{design}' linearises the N = 1 "
@@ -154,15 +151,8 @@ def _hose_regulator(design: str, kias: float, alt_m: float, links: int, struts: 
     act = None
     if design in ("lqr-hose-lag", "lqr-ff-lag"):
         act = _design_lag(design, tau_s, rate)
-    u0 = np.full(4, U0_DEG)
-    st = _static_cached(tuple(u0), kias, alt_m, links, struts, aero, full, cdn, cft, wind,
-                        static_equilibrium)
-    cfg = PlantConfig(n_links=1, airspeed_kias=kias, altitude_m=alt_m, full_of_fuel=full,
-                      hose_aero=HoseAeroCoefficients(cdn, cft), struts=struts,
-                      aero_model=aero, joint=JointFriction(*joint),
-                      steady_wind_ned_mps=wind)
-    plant = build_plant(cfg)
-    model = linearise_hose(plant, catenary_state(plant, st.link_quat, st.drogue_quat, u0), u0)
+    model = _nominal_hose_model(kias, alt_m, links, struts, aero, full, cdn, cft, wind,
+                                joint)
     if design.startswith("lqr-ff"):  # position weight by the rule of ff_position_tolerance_m
         p = ff_position_tolerance_m(model, integral, act, gust_sigma_mps, gust_time_s,
                                     period_s, gust_on_hose)
@@ -196,17 +186,26 @@ def lead_limit_deg(act: ActuatorModel, period_s: float) -> float:
     return float(act.rate_max_deg_s * (act.tau_s + period_s))
 
 
+def nominal_plant_key(sc: Scenario) -> tuple:
+    """The scenario's nominal-plant fields in the order of the cached builders below
+    (airspeed, altitude, links, struts, aero, hose full, hose cd/cf, wind, joint)."""
+    j = sc.joint
+    return (sc.flight.airspeed_kias, sc.flight.altitude_m, sc.hose.links, sc.drogue.struts,
+            sc.drogue.aero, sc.hose.full_of_fuel, sc.hose.cd_normal, sc.hose.cf_tangent,
+            tuple(sc.wind.steady_ned_mps),
+            (j.model, j.mu_static, j.mu_kinetic, j.ball_radius_in * IN_M,
+             j.preload_lbf * LBF_N, j.b_f_Nms_rad))
+
+
 @lru_cache(maxsize=32)
-def _hose_models(kias: float, alt_m: float, links: int, struts: int, aero: str, full: bool,
-                 cdn: float, cft: float, wind: tuple, joint: tuple):
-    """(HoseLinearModel, GustInputModel) of the nominal plant at the natural catenary."""
-    from ..control.gust_model import linearise_gust_at_drogue
+def _nominal_hose_model(kias: float, alt_m: float, links: int, struts: int, aero: str,
+                        full: bool, cdn: float, cft: float, wind: tuple, joint: tuple):
+    """The stuck-joint N = 1 hose-drogue linearised at the natural catenary (hole 9) of the
+    nominal plant (``control.hose_design.linearise_hose``), shared by the hose designs, the
+    MPC and ``pd.linearize``; the callers check ``links == 1`` with their own message."""
     from ..control.hose_design import catenary_state, linearise_hose
     from ..dynamics.trim import static_equilibrium
 
-    if links != 1:
-        raise InputError("hose.links", links, "design 'mpc' predicts with the N = 1 "
-                         "hose-drogue (one link with the stuck drogue)")
     u0 = np.full(4, U0_DEG)
     st = _static_cached(tuple(u0), kias, alt_m, links, struts, aero, full, cdn, cft, wind,
                         static_equilibrium)
@@ -215,7 +214,20 @@ def _hose_models(kias: float, alt_m: float, links: int, struts: int, aero: str, 
                       aero_model=aero, joint=JointFriction(*joint),
                       steady_wind_ned_mps=wind)
     plant = build_plant(cfg)
-    model = linearise_hose(plant, catenary_state(plant, st.link_quat, st.drogue_quat, u0), u0)
+    return linearise_hose(plant, catenary_state(plant, st.link_quat, st.drogue_quat, u0), u0)
+
+
+@lru_cache(maxsize=32)
+def _hose_models(kias: float, alt_m: float, links: int, struts: int, aero: str, full: bool,
+                 cdn: float, cft: float, wind: tuple, joint: tuple):
+    """(HoseLinearModel, GustInputModel) of the nominal plant at the natural catenary."""
+    from ..control.gust_model import linearise_gust_at_drogue
+
+    if links != 1:
+        raise InputError("hose.links", links, "design 'mpc' predicts with the N = 1 "
+                         "hose-drogue (one link with the stuck drogue)")
+    model = _nominal_hose_model(kias, alt_m, links, struts, aero, full, cdn, cft, wind,
+                                joint)
     return model, linearise_gust_at_drogue(model)
 
 
@@ -224,13 +236,8 @@ def mpc_controller_for(sc: Scenario):
     "mpc"`` on the scenario's nominal plant (the linear models cached)."""
     from ..control.mpc import MpcController
 
-    j, c = sc.joint, sc.controller
-    model, gust = _hose_models(
-        sc.flight.airspeed_kias, sc.flight.altitude_m, sc.hose.links, sc.drogue.struts,
-        sc.drogue.aero, sc.hose.full_of_fuel, sc.hose.cd_normal, sc.hose.cf_tangent,
-        tuple(sc.wind.steady_ned_mps), (j.model, j.mu_static, j.mu_kinetic,
-                                        j.ball_radius_in * IN_M, j.preload_lbf * LBF_N,
-                                        j.b_f_Nms_rad))
+    c = sc.controller
+    model, gust = _hose_models(*nominal_plant_key(sc))
     return MpcController(model, 2.0 if c.horizon_s is None else c.horizon_s,
                          0.0 if c.preview_s is None else c.preview_s, c.period_s, gust=gust)
 
@@ -239,13 +246,8 @@ def regulator_for(sc: Scenario, design_actuator: ActuatorModel):
     """The LQR of ``[controller]`` designed at the scenario's flight condition (hole 9)."""
     c = sc.controller
     if c.design.startswith(HOSE_DESIGNS):
-        j = sc.joint
         return _hose_regulator(
-            c.design, sc.flight.airspeed_kias, sc.flight.altitude_m, sc.hose.links,
-            sc.drogue.struts, sc.drogue.aero, sc.hose.full_of_fuel, sc.hose.cd_normal,
-            sc.hose.cf_tangent, tuple(sc.wind.steady_ned_mps),
-            (j.model, j.mu_static, j.mu_kinetic, j.ball_radius_in * IN_M,
-             j.preload_lbf * LBF_N, j.b_f_Nms_rad), design_actuator.tau_s,
+            c.design, *nominal_plant_key(sc), design_actuator.tau_s,
             design_actuator.rate_max_deg_s,
             True if c.integral_action is None else bool(c.integral_action), c.period_s,
             sc.turbulence.apply_to == "hose-and-drogue", *_design_gusts(sc))

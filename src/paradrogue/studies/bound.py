@@ -45,31 +45,24 @@ def bound_summary(sc, seed: int | None = None, minimax: bool = True,
     of the smallest achievable max (``max_variant`` says which)."""
     seed_ = sc.turbulence.seed if seed is None else int(seed)
     r = bound_for_scenario(sc, seed_, "rms", **options)
-    if not minimax:
-        return {
-            "scenario": sc.name, "seed": seed_, "max_variant": "rms",
-            "rms_error_after_5s_m": r.replay_rms_error_after_5s_m,
-            "max_error_after_5s_m": r.replay_max_error_after_5s_m,
-            "replay_rms_error_after_5s_m": r.replay_rms_error_after_5s_m,
-            "predicted_rms_error_after_5s_m": r.predicted_rms_error_after_5s_m,
-            "replay_max_error_after_5s_m": r.replay_max_error_after_5s_m,
-            "predicted_max_error_after_5s_m": None,
-            "iterations": r.iterations, "solve_time_s": r.solve_time_s,
-            "converged": bool(r.converged), "variants": {"rms": r.summary()},
-        }
-    m = bound_for_scenario(sc, seed_, "minimax", u_init_deg=r.u_cmd_deg, **options)
+    parts = [r]
+    if minimax:
+        parts.append(bound_for_scenario(sc, seed_, "minimax", u_init_deg=r.u_cmd_deg,
+                                        **options))
+    m = parts[-1]  # the sequence whose max is reported
     return {
-        "scenario": sc.name, "seed": seed_, "max_variant": "minimax",
+        "scenario": sc.name, "seed": seed_, "max_variant": m.variant,
         "rms_error_after_5s_m": r.replay_rms_error_after_5s_m,
         "max_error_after_5s_m": m.replay_max_error_after_5s_m,
         "replay_rms_error_after_5s_m": r.replay_rms_error_after_5s_m,
         "predicted_rms_error_after_5s_m": r.predicted_rms_error_after_5s_m,
         "replay_max_error_after_5s_m": m.replay_max_error_after_5s_m,
-        "predicted_max_error_after_5s_m": m.predicted_max_error_after_5s_m,
-        "iterations": r.iterations + m.iterations,
-        "solve_time_s": r.solve_time_s + m.solve_time_s,
-        "converged": bool(r.converged and m.converged),
-        "variants": {"rms": r.summary(), "minimax": m.summary()},
+        "predicted_max_error_after_5s_m": m.predicted_max_error_after_5s_m if minimax
+        else None,
+        "iterations": sum(x.iterations for x in parts),
+        "solve_time_s": sum(x.solve_time_s for x in parts),
+        "converged": all(bool(x.converged) for x in parts),
+        "variants": {x.variant: x.summary() for x in parts},
     }
 
 

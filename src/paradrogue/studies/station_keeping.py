@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from ..campaign.summary import wilson_interval
 from ..errors import InputError
 from ..metrics import HOLD_TOLERANCE_M
 
@@ -278,17 +279,6 @@ def preview_study(previews_s: Sequence[float] = (0.0, 0.45, 2.0), seeds: Sequenc
         out.append({"preview_s": float(p), **summarise(runs),
                     "per_seed_max_m": [r["max_error_after_5s_m"] for r in runs]})
     return out
-
-
-def wilson_interval(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
-    """Wilson score interval of a binomial proportion k / n (95 % by default)."""
-    if n == 0:
-        return (0.0, 1.0)
-    p = k / n
-    d = 1.0 + z * z / n
-    c = (p + z * z / (2 * n)) / d
-    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return (max(0.0, c - h), min(1.0, c + h))
 
 
 def median_interval(x: Sequence[float], n_boot: int = 2000, seed: int = 0
