@@ -38,8 +38,6 @@ from ..errors import InputError
 from .linear import AeroModel, KernelAero, LinearAero, empty_table
 from .struts import strut_scale
 
-AERO_CODES = {"none": -1, "linear": 0, "table": 1}
-
 
 def _check_model(model: Any, field: str) -> None:
     if not callable(getattr(model, "coefficients", None)):
@@ -221,5 +219,5 @@ def aero_name(model: Any) -> str:
 
 
 __all__ = ["KernelAero", "kernel_aero", "tabulate", "tabulation_error", "load_fit",
-           "resolve_aero", "check_reference", "register_aero", "empty_table", "AERO_CODES",
+           "resolve_aero", "check_reference", "register_aero", "empty_table",
            "aero_name", "KernelAero"]

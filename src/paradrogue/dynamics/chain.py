@@ -49,12 +49,6 @@ from .records import (
 from .state import i_omega_drogue, i_q_drogue, i_q_link, i_u_act, i_w_link
 from .wind import wind_at, wind_at_hose
 
-
-def table_available() -> bool:
-    """The table-lookup kernel is always compiled in (kept for callers that ask)."""
-    return True
-
-
 # ---- offsets of the flat vectors, generated from the declared layouts (records.py) -------
 _P, _A, _D = PLANT_PARAMS.offset, ACTUATOR_PARAMS.offset, DIAG.offset
 P_N = _P["n_links"]

@@ -27,9 +27,9 @@ from .friction import JointFriction
 from .hose_aero import HoseAeroCoefficients
 from .records import ACTUATOR_PARAMS, PLANT_PARAMS, WIND_PARAMS, PlantArrays
 from .state import StateLayout
-from .wind import forebody_available, pack_wind
+from .wind import pack_wind
 
-AERO_MODELS = {"none": -1, "linear": 0, "table": 1}
+AERO_NONE = -1  # pp[P_AERO] without drogue aerodynamics (else the model's kernel code)
 SCALE_FIELDS = ("drogue_mass_scale", "hose_mass_scale", "aero_force_scale",
                 "aero_moment_scale", "aero_control_scale")
 _AERO_SCALES = SCALE_FIELDS[2:]
@@ -188,12 +188,10 @@ def build_plant(cfg: PlantConfig) -> PackedPlant:
     pp[chain.P_HOSE_AERO] = 1.0 if cfg.hose_aero_on else 0.0
     if isinstance(cfg.aero_model, str) and cfg.aero_model == "none":
         ka = LinearAero.from_paper(cfg.struts).kernel_model()
-        pp[chain.P_AERO] = AERO_MODELS["none"]
+        pp[chain.P_AERO] = AERO_NONE
     else:
         ka = kernel_aero(resolve_aero(cfg.aero_model, cfg.struts, cfg.table_aero))
         pp[chain.P_AERO] = ka.code
-    if ka.code == 1 and not chain.table_available():
-        raise InputError("drogue.aero", "table", "paradrogue.aero.table is not available")
     pp[chain.P_U0] = ka.u0_deg
     pp[chain.P_ALPHA0] = ka.alpha0_deg
     pp[chain.P_TOSI:chain.P_TOSI + 6] = COEFF_TO_SI
@@ -231,9 +229,6 @@ def build_plant(cfg: PlantConfig) -> PackedPlant:
                                    else cfg.forebody, dtype=np.float64).reshape(-1)
         if fbp.size == 0:
             fbp = np.zeros(1)
-        if fbp[0] != 0.0 and not forebody_available():
-            raise InputError("forebody", "enabled",
-                             "paradrogue.disturbances.forebody is not available")
     return PackedPlant(cfg, StateLayout(n), pp, ap, (*linear_arrays, *table_arrays), wp, gust,
                        fbp, fc.true_airspeed_mps, fc.density_kgpm3, fc.qbar_Pa, L)
 

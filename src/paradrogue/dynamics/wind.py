@@ -8,9 +8,8 @@
   drogue, 2 = frozen turbulence convected aft at V_tas: ``gust(t, r) = series(t + r_N / V_tas)``;
   with ``wp[W_GUST_HOSE] = 0`` the hose points see no gust (gusts at the drogue only, as in the
   paper's Sec. IV), the forebody flow still acts everywhere.
-- forebody: ``paradrogue.disturbances.forebody.forebody_wind_ned(params, t, r, out)``; it is
-  called only when ``params[0] != 0``. Until that module exists a stub returning zero is used
-  (and a non-zero ``params[0]`` is refused in Python, see :func:`forebody_available`).
+- forebody: ``paradrogue.flowfield.forebody_wind_ned(params, t, r, out)`` (the closed form
+  of ``disturbances.forebody``); it is called only when ``params[0] != 0``.
 """
 
 from __future__ import annotations
@@ -21,12 +20,6 @@ import numpy as np
 from ..flowfield import forebody_wind_ned as _forebody_kernel
 from . import jitcache  # noqa: F401  (stale-cache guard, must run before the kernels load)
 from .records import WIND_PARAMS
-
-
-def forebody_available() -> bool:
-    """The forebody flow kernel is always compiled in (kept for callers that ask)."""
-    return True
-
 
 # offsets of the float parameter vector ``wp`` of :func:`wind_at` (records.WIND_PARAMS)
 W_VTAS = WIND_PARAMS.offset["true_airspeed_mps"]

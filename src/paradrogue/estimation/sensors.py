@@ -149,11 +149,4 @@ class LoopSensors:
                 "control": np.ascontiguousarray(err["control"]), "filter": f, "errors": err}
 
 
-def off_arrays() -> dict:
-    """Kernel arrays of the perfect-measurement loop (sensors off)."""
-    from ..dynamics.integrate import sensors_off_arrays
-
-    return sensors_off_arrays()
-
-
-__all__ = ["SensorModel", "LoopSensors", "gauss_markov", "off_arrays", "SENSOR_STREAM"]
+__all__ = ["SensorModel", "LoopSensors", "gauss_markov", "SENSOR_STREAM"]
