@@ -5,7 +5,9 @@ For each case (worst case with ideal and 15 deg/s actuators, bandwidth-50/25/10)
 clairvoyant bound's (``paradrogue.studies.bound``; ``--no-bound`` skips it, about 5-10 min on
 2 cores), each target, the best design's value and the verdict. A target above the bound is
 physically out of reach (printed so); one below it and missed is a controller's gap.
-``--json`` also prints everything. Exit status 0 always: the verdicts are results.
+``--distribution 1-100`` also measures the verdicts over more seeds (MPC and lqr-ff): does a
+target met or missed on six seeds hold in the distribution? ``--json`` also prints
+everything. Exit status 0 always: the verdicts are results.
 """
 
 from __future__ import annotations
@@ -39,8 +41,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seeds", type=str, default="1,2,3,4,5,6")
     ap.add_argument("--cases", type=str, default=",".join(sk.CASES))
     ap.add_argument("--no-bound", action="store_true", help="skip the clairvoyant bound")
+    ap.add_argument("--distribution", type=str, default=None, metavar="A-B",
+                    help="also the verdicts over seeds A..B (MPC and lqr-ff; e.g. 1-100, "
+                         "about 2 min): medians with bootstrap intervals and the chance that "
+                         "a median of 6 random seeds misses each target")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
+    dist_seeds = None
+    if a.distribution is not None:
+        lo, _, hi = a.distribution.partition("-")
+        try:
+            dist_seeds = tuple(range(int(lo), int(hi or lo) + 1))
+        except ValueError:
+            ap.error(f"--distribution {a.distribution!r}: a seed range A-B")
+        if not dist_seeds:
+            ap.error(f"--distribution {a.distribution!r}: an empty range")
     try:
         seeds = tuple(int(s) for s in a.seeds.split(",") if s.strip())
     except ValueError:
@@ -52,7 +67,7 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     rows = sk.station_keeping_table(seeds, cases, with_bound=not a.no_bound,
                                     progress=lambda m: print(f"  ... {m}", file=sys.stderr))
-    wall = time.perf_counter() - t0
+    t_table = time.perf_counter() - t0
     print(f"station keeping, seeds {','.join(map(str, seeds))}: medians of the per-seed "
           "RMS / max of |e| after 5 s [m]")
     head = ["case", "metric", "target", "bound", *sk.DESIGN_FAMILIES, "best", "ok"]
@@ -80,9 +95,29 @@ def main(argv: list[str] | None = None) -> int:
                 f"{x['seed']}: {x['rms']:.4f}/{x['predicted_rms']:.4f}, {x['max']:.3f}, "
                 f"{'ok' if x['converged'] else 'NOT CONVERGED'}, {x['solve_time_s']:.0f}"
                 for x in r["bound"]["per_seed"]))
-    print(f"\n{wall:.0f} s")
+    dist = None
+    if dist_seeds is not None:
+        dist = sk.seed_distribution(cases, dist_seeds,
+                                    progress=lambda m: print(f"  ... {m}", file=sys.stderr))
+        print(f"\nseeds {dist_seeds[0]}-{dist_seeds[-1]}: median [bootstrap 95 %] of the "
+              "per-seed RMS / max after 5 s [m]; share of seeds within the target; "
+              "P(a 6-seed median misses)")
+        for d in dist:
+            cells = []
+            for key, tgt in (("rms_error_after_5s_m", d["target_rms_m"]),
+                             ("max_error_after_5s_m", d["target_max_m"])):
+                lo_, hi_ = d[f"median_{key}_interval"]
+                c = f"{d[f'median_{key}']:.3f} [{lo_:.3f}, {hi_:.3f}]"
+                if tgt is not None:
+                    c += (f" <= {tgt:g}: {'yes' if d[f'median_{key}'] <= tgt else 'MISSED'}, "
+                          f"share {d[f'share_of_seeds_within_{key}']:.2f}, "
+                          f"P6 {d[f'p_sample_median_misses_{key}']:.2f}")
+                cells.append(c)
+            print(f"  {d['case']:>14} {d['design']:>7}  RMS {cells[0]}\n"
+                  f"  {'':>14} {'':>7}  max {cells[1]}")
+    print(f"\n{t_table:.0f} s (the table), {time.perf_counter() - t0:.0f} s in all")
     if a.json:
-        print(json.dumps(rows, indent=1, default=float))
+        print(json.dumps({"table": rows, "distribution": dist}, indent=1, default=float))
     return 0
 
 

@@ -276,7 +276,11 @@ def station_keeping_section(ctx: Context) -> Section:
                                       bound_seeds=seeds[:2], minimax=False)
     preview = sk.preview_study(seeds=seeds)
     lag = sk.lag_mismatch_sweep(lag_factors, lag_seeds)
+    # do the verdicts hold beyond the six seeds? MPC and lqr-ff on 50 (about 1 min)
+    dist_seeds = tuple(range(first, first + (8 if ctx.quick else 50)))
+    dist = sk.seed_distribution(cases, dist_seeds, sample_size=len(seeds))
     ctx.config["station_keeping"] = {"seeds": list(seeds), "cases": list(cases),
+                                     "distribution_seeds": list(dist_seeds),
                                      "bound_cases": list(bound_cases),
                                      "turbulence_scales": list(scales),
                                      "lag_mismatch_seeds": list(lag_seeds),
@@ -326,6 +330,24 @@ def station_keeping_section(ctx: Context) -> Section:
                           f"{x['median_max_error_after_5s_m']:.3f} "
                           f"[{x['median_interval_m'][0]:.3f}, {x['median_interval_m'][1]:.3f}]"]
                          for x in lag["rows"]]))
+
+    def dist_cell(d, key):
+        lo, hi = d[f"median_{key}_interval"]
+        tgt = d["target_rms_m" if key.startswith("rms") else "target_max_m"]
+        c = f"{d[f'median_{key}']:.3f} [{lo:.3f}, {hi:.3f}]"
+        if tgt is None:
+            return c
+        return (c + f" ({'met' if d[f'median_{key}'] <= tgt else 'missed'}; "
+                f"P{len(seeds)} {d[f'p_sample_median_misses_{key}']:.2f})")
+
+    tables.append(Table(
+        f"The verdicts over seeds {dist_seeds[0]}-{dist_seeds[-1]}: median [bootstrap 95 %] "
+        f"of the per-seed RMS and max after 5 s [m]; P{len(seeds)} = the chance that the "
+        f"median of {len(seeds)} seeds drawn from these misses the target (how unusual a "
+        f"miss on {len(seeds)} seeds is)",
+        ["case", "design", "target RMS / max", "median RMS", "median max"],
+        [[d["case"], d["design"], target(d), dist_cell(d, "rms_error_after_5s_m"),
+          dist_cell(d, "max_error_after_5s_m")] for d in dist]))
     wc = next(r for r in rows if r["case"] == "worst-case")
     na = "not a claim of the paper"
     claims = []
@@ -362,7 +384,7 @@ def station_keeping_section(ctx: Context) -> Section:
             "physically out of reach. MPC is the constraint-aware linear MPC (hard travel "
             "and rate constraints), lqr-ff the compiled hose LQR with the gust feed-forward.")
     return Section("station_keeping", "", text=text, numbers={
-        "seeds": list(seeds)}, claims=claims, tables=tables,
+        "seeds": list(seeds), "distribution": dist}, claims=claims, tables=tables,
         figures=[make_figure("station_keeping_scale", "Error after 5 s against the "
                              "turbulence scale (worst case)", fig)])
 

@@ -320,7 +320,41 @@ def lag_mismatch_sweep(factors: Sequence[float] = (0.5, 0.75, 1.0, 1.25, 1.5),
     return {"case": case, "seeds": list(seeds), "rows": rows}
 
 
+def seed_distribution(cases: Sequence[str] = tuple(CASES),
+                      seeds: Sequence[int] = tuple(range(1, 101)),
+                      families: Sequence[str] = ("mpc", "lqr-ff"), sample_size: int = len(SEEDS),
+                      n_boot: int = 4000, progress: Callable[[str], None] | None = None
+                      ) -> list[dict[str, Any]]:
+    """Whether the verdicts hold beyond the issue's six seeds: per case and design, the median
+    of the per-seed RMS and max after 5 s over ``seeds`` with bootstrap 95 % intervals, and
+    the chance that the median of ``sample_size`` seeds drawn at random from the same
+    distribution (resampled with replacement from these seeds, fixed generator) misses each
+    target: how unusual a miss on ``sample_size`` seeds is."""
+    if sample_size < 1:
+        raise InputError("sample_size", sample_size, "must be at least 1")
+    rows = []
+    for case in cases:
+        t_rms, t_max = TARGETS[case]
+        runs = controller_runs(case, seeds, families, progress=progress)
+        for fam, rr in runs.items():
+            row: dict[str, Any] = {"case": case, "design": fam, "n": len(rr),
+                                   "target_rms_m": t_rms, "target_max_m": t_max}
+            rng = np.random.default_rng(0)
+            for key, tgt in (("rms_error_after_5s_m", t_rms), ("max_error_after_5s_m", t_max)):
+                x = np.asarray([r[key] for r in rr], float)
+                row[f"median_{key}"] = float(np.median(x))
+                row[f"median_{key}_interval"] = median_interval(x, n_boot)
+                row[f"values_{key}"] = x.tolist()
+                if tgt is not None:
+                    meds = np.median(rng.choice(x, size=(n_boot, sample_size)), axis=1)
+                    row[f"p_sample_median_misses_{key}"] = float(np.mean(meds > tgt))
+                    row[f"share_of_seeds_within_{key}"] = float(np.mean(x <= tgt))
+            rows.append(row)
+    return rows
+
+
 __all__ = ["CASES", "TARGETS", "PAPER_CLAIMS", "DESIGN_FAMILIES", "SEEDS", "case_scenario",
            "design_name", "case_with_design", "run_metrics", "controller_runs", "bound_runs",
            "summarise", "verdict", "station_keeping_table", "turbulence_scale_sweep",
-           "preview_study", "wilson_interval", "median_interval", "lag_mismatch_sweep"]
+           "preview_study", "wilson_interval", "median_interval", "lag_mismatch_sweep",
+           "seed_distribution"]
