@@ -94,11 +94,38 @@ def test_tangent_round_trip(worst):
     """x (+) d (-) x = d for the minimal coordinates (rotations, rates, actuators)."""
     x = worst.x0
     for lagged in (False, True):
-        tg = bound._Tangent(1, lagged)
+        tg = bound._Tangent(worst.plant.layout, lagged)
         rng = np.random.default_rng(3)
         d = 1e-3 * rng.standard_normal((5, tg.size))
         back = tg.difference(x, tg.retract(x, d))
         np.testing.assert_allclose(back, d, atol=1e-12)
+
+
+def test_tangent_of_an_elastic_hose_moves_every_state():
+    """Elastic hose (stretch states appended after the actuators, 8 N + 11): the tangent
+    has 2 N axial coordinates, each moves exactly its own stretch or stretch-rate entry, and
+    the actuator coordinates move the actuator states (not the last four entries of x, which
+    are stretch rates here)."""
+    sc = resolve_scenario("worst-case").with_changes(
+        {"hose": {"links": 2, "axial_stiffness_N": 2.5e6}})
+    prep = prepare(sc, 1, control=False)
+    lay = prep.plant.layout
+    tg = bound._Tangent(lay, True)
+    assert tg.size == 3 * 3 + 2 * 2 + 3 + 2 * 2 + 4
+    x = prep.x0
+    for j, xi in enumerate(range(lay.stretch.start, lay.stretch_rate.stop)):
+        d = np.zeros((1, tg.size))
+        d[0, tg.axial.start + j] = 1e-4
+        moved = np.flatnonzero(tg.retract(x, d)[0] != x)
+        assert moved.tolist() == [xi]
+    d = np.zeros((1, tg.size))
+    d[0, tg.u_act] = 0.5
+    moved = np.flatnonzero(tg.retract(x, d)[0] != x)
+    assert moved.tolist() == list(range(lay.u_act.start, lay.u_act.stop))
+    np.testing.assert_array_equal(tg.actuators_of(x), x[lay.u_act])
+    rng = np.random.default_rng(4)
+    d = 1e-3 * rng.standard_normal((5, tg.size))
+    np.testing.assert_allclose(tg.difference(x, tg.retract(x, d)), d, atol=1e-12)
 
 
 def test_study_rejects_unknown_variant():

@@ -218,11 +218,17 @@ def test_full_run_seed1(lqr_seed1):
     assert s["max_error_after_5s_m"] <= (1 + TOL) * lqr["max_error_after_5s_m"]
 
 
-def test_jacobian_at_the_travel_limits():
+@pytest.mark.parametrize("hose", [{}, {"links": 2, "axial_stiffness_N": 2.5e6}],
+                         ids=["rigid", "elastic"])
+def test_jacobian_at_the_travel_limits(hose):
     """Commands and actuator states on the travel limits (where the kernel clips): the
     finite differences stay inside the travel, so the lag's rows of B and A are the first-order
-    lag's exact discrete gains 1 - exp(-T/tau) and exp(-T/tau) (up to RK4's error)."""
+    lag's exact discrete gains 1 - exp(-T/tau) and exp(-T/tau) (up to RK4's error). Also with
+    an elastic hose, whose stretch states follow the actuators in x (8 N + 11): the actuator
+    coordinates must be read and perturbed by the layout's names, not as x's last four."""
     sc = resolve_scenario("bandwidth-10")
+    if hose:
+        sc = sc.with_changes({"hose": hose})
     p = prepare(sc, 1, control=False)
     tau = float(p.plant.ap[0])
     u = np.tile([23.0, 50.03, 23.0, 50.03], (3, 1))
@@ -231,7 +237,7 @@ def test_jacobian_at_the_travel_limits():
     x0[p.plant.layout.u_act] = [23.0, 50.03, 24.5, 49.0]
     stp = bound._Stepper(p.plant, 0.025, 4)
     rp = bound.replay(p.plant, x0, u, 0.025, 0.1, True, stp)
-    tg = bound._Tangent(1, True)
+    tg = bound._Tangent(p.plant.layout, True)
     A, B, *_ = bound._linearise(stp, tg, rp, u, 0.1, (23.0, 50.03))
     g = np.exp(-0.1 / tau)
     for k in range(3):

@@ -76,57 +76,66 @@ HOLD_MARGIN = 0.03  # the holding moment is kept 3 % below the breakaway moment 
 
 
 # ---------------------------------------------------------------- tangent coordinates
-@dataclass(frozen=True)
 class _Tangent:
-    """Minimal coordinates of the state: rotations of the N links and the drogue (3 each),
-    link rates (2 N), drogue rates (3), actuator states (4, lagged actuators only)."""
+    """Minimal coordinates of the state (``dynamics.state.StateLayout``): rotations of the N
+    links and the drogue (3 each), link rates (2 N), drogue rates (3), then, for an elastic
+    hose, the links' stretch and stretch rates (2 N), and last the actuator states (4,
+    lagged actuators only)."""
 
-    n_links: int
-    lagged: bool
-
-    @property
-    def size(self) -> int:
-        return 3 * (self.n_links + 1) + 2 * self.n_links + 3 + (4 if self.lagged else 0)
+    def __init__(self, layout, lagged: bool) -> None:
+        self.layout = layout
+        self.lagged = bool(lagged)
+        n = layout.n_links
+        self.n_rot = 3 * (n + 1)
+        self._rates = slice(layout.w_link.start, layout.omega_drogue.stop)  # in x
+        self._axial = (slice(layout.stretch.start, layout.stretch_rate.stop) if layout.elastic
+                       else slice(0, 0))  # in x (empty for a rigid hose)
+        self.n_rates = self._rates.stop - self._rates.start
+        self.n_axial = self._axial.stop - self._axial.start
+        j = self.n_rot
+        self.rates = slice(j, j + self.n_rates)  # in the tangent
+        self.axial = slice(self.rates.stop, self.rates.stop + self.n_axial)
+        self.size = self.axial.stop + (4 if self.lagged else 0)
 
     @property
     def u_act(self) -> slice:
-        """Actuator-state entries (lagged only)."""
-        s = self.size
-        return slice(s - 4, s)
+        """Actuator-state entries of the tangent (lagged only)."""
+        return slice(self.size - 4, self.size)
+
+    def actuators_of(self, x: np.ndarray) -> np.ndarray:
+        """The actuator states [deg] of a state x."""
+        return x[self.layout.u_act]
 
     def retract(self, x: np.ndarray, d: np.ndarray) -> np.ndarray:
         """x (+) d for rows d (m, size): states (m, nx)."""
-        n = self.n_links
         out = np.repeat(x[None, :], d.shape[0], axis=0)
-        for i in range(n + 1):
+        for i in range(self.layout.n_links + 1):
             q = x[4 * i:4 * i + 4]
             out[:, 4 * i:4 * i + 4] = quat_multiply_batch(q, quat_exp(d[:, 3 * i:3 * i + 3]))
-        j = 3 * (n + 1)
-        out[:, 4 * (n + 1):4 * (n + 1) + 2 * n + 3] += d[:, j:j + 2 * n + 3]
+        out[:, self._rates] += d[:, self.rates]
+        out[:, self._axial] += d[:, self.axial]
         if self.lagged:
-            out[:, -4:] += d[:, -4:]
+            out[:, self.layout.u_act] += d[:, self.u_act]
         return out
 
     def difference(self, x_nom: np.ndarray, x: np.ndarray) -> np.ndarray:
         """x (-) x_nom for rows x (m, nx): (m, size)."""
-        n = self.n_links
         out = np.zeros((x.shape[0], self.size))
-        for i in range(n + 1):
+        for i in range(self.layout.n_links + 1):
             out[:, 3 * i:3 * i + 3] = quat_log_relative(x_nom[4 * i:4 * i + 4],
                                                         x[:, 4 * i:4 * i + 4])
-        j = 3 * (n + 1)
-        out[:, j:j + 2 * n + 3] = x[:, 4 * (n + 1):4 * (n + 1) + 2 * n + 3] \
-            - x_nom[4 * (n + 1):4 * (n + 1) + 2 * n + 3]
+        out[:, self.rates] = x[:, self._rates] - x_nom[self._rates]
+        out[:, self.axial] = x[:, self._axial] - x_nom[self._axial]
         if self.lagged:
-            out[:, -4:] = x[:, -4:] - x_nom[-4:]
+            ua = self.layout.u_act
+            out[:, self.u_act] = x[:, ua] - x_nom[ua]
         return out
 
     def steps(self) -> np.ndarray:
-        """Central-difference step per coordinate (rad, rad/s, deg)."""
-        n = self.n_links
-        h = np.concatenate([np.full(3 * (n + 1), 1e-6), np.full(2 * n + 3, 1e-6)])
+        """Central-difference step per coordinate (rad, rad/s, m, m/s, deg)."""
+        h = np.full(self.size, 1e-6)
         if self.lagged:
-            h = np.concatenate([h, np.full(4, 1e-5)])
+            h[self.u_act] = 1e-5
         return h
 
 
@@ -277,7 +286,7 @@ def _linearise(stp: _Stepper, tg: _Tangent, rp: Replay, u: np.ndarray, period_s:
         hp = h_x.copy()
         hm = h_x.copy()
         if tg.lagged:
-            a = xk[-4:]
+            a = tg.actuators_of(xk)
             hp[tg.u_act] = np.minimum(h_x[tg.u_act], np.maximum(hi - a, 0.0))
             hm[tg.u_act] = np.minimum(h_x[tg.u_act], np.maximum(a - lo, 0.0))
         xp = tg.retract(xk, np.diag(hp))
@@ -680,7 +689,7 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
         opt_plant = plant.with_params(static_limit_Nm=1e300)
     if penalty is None:
         penalty = 1.0
-    tg = _Tangent(plant.n_links, lagged)
+    tg = _Tangent(plant.layout, lagged)
     stp = _Stepper(opt_plant, dt_s, n_ctrl)
 
     t_grid = np.arange(n * n_ctrl + 1) * float(dt_s)
