@@ -340,11 +340,12 @@ def station_keeping_section(ctx: Context) -> Section:
         return (c + f" ({'met' if d[f'median_{key}'] <= tgt else 'missed'}; "
                 f"P{len(seeds)} {d[f'p_sample_median_misses_{key}']:.2f})")
 
+    k_seeds = f"{len(seeds)} seed{'s' if len(seeds) > 1 else ''}"
     tables.append(Table(
         f"The verdicts over seeds {dist_seeds[0]}-{dist_seeds[-1]}: median [bootstrap 95 %] "
         f"of the per-seed RMS and max after 5 s [m]; P{len(seeds)} = the chance that the "
-        f"median of {len(seeds)} seeds drawn from these misses the target (how unusual a "
-        f"miss on {len(seeds)} seeds is)",
+        f"median of {k_seeds} drawn from these misses the target (how unusual a miss on "
+        f"{k_seeds} is)",
         ["case", "design", "target RMS / max", "median RMS", "median max"],
         [[d["case"], d["design"], target(d), dist_cell(d, "rms_error_after_5s_m"),
           dist_cell(d, "max_error_after_5s_m")] for d in dist]))
