@@ -47,7 +47,7 @@ from ..aero.table import table_loads as _table_loads
 from ..flowfield import forebody_wind_ned
 from ..frames import quat_derivative
 from ..frames import quat_to_dcm_into as dcm_into
-from . import jitcache  # noqa: F401
+from . import jitcache  # (also the stale-cache guard, run before the kernels load)
 from .actuators import actuator_rate_deg_s
 from .contact import contact_force_ned
 from .hose_aero import segment_aero_force
@@ -180,6 +180,12 @@ M_MK = _M["mk"]
 M_XM = _M["xm"]
 M_JPL = _M["jpl"]
 M_EA_A = _M["ea_a"]
+
+# A compile-time constant of rhs_kernel (False) and of rhs_kernel_elastic (True, the same
+# source: jitcache.specialised): every elastic block of the kernel is guarded by it, so numba
+# prunes them from the rigid kernel before typing (its first compilation 15-16 -> about 11 s,
+# benchmarks/README.md "Cold start"); the elastic kernel still tests pp[P_EA] > 0 at run time.
+ELASTIC = False
 
 # friction couple kinds passed to the RHS when the drogue is free
 FRIC_NONE, FRIC_VISCOUS, FRIC_KINETIC = 0, 1, 2
@@ -350,7 +356,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     iwd = i_omega_drogue(n)
     iu = i_u_act(n)
     ea = pp[P_EA]
-    elastic = ea > 0.0
+    elastic = ea > 0.0  # in rhs_kernel (ELASTIC False) the elastic blocks are not compiled
     isx = i_stretch(n, 0)
     isr = i_stretch_rate(n, 0)
     tmp = w.vec[V_TMP]
@@ -377,7 +383,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         for k in range(3):
             om[i, k] = ci[k, 1] * wy + ci[k, 2] * wz
             d[i, k] = -L * ci[k, 0]
-        if elastic:  # the lower joint on the stretch slider: d = (l + s) e, e = -x
+        if ELASTIC and elastic:  # the lower joint on the stretch slider: d = (l + s) e, e = -x
             ls = L + x[isx + i]
             for k in range(3):
                 d[i, k] = -ls * ci[k, 0]
@@ -385,7 +391,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         for k in range(3):
             rj[i + 1, k] = rj[i, k] + d[i, k]
             vj[i + 1, k] = vj[i, k] + tmp[k]
-        if elastic:
+        if ELASTIC and elastic:
             sdot = x[isr + i]
             for k in range(3):
                 vj[i + 1, k] -= sdot * ci[k, 0]
@@ -628,7 +634,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         X = w.mat[M_XM]
         el_link = elastic and i < n
         leaf_el = el_link and i == nbod - 1  # stuck drogue riding on the last link's slider
-        if el_link:
+        if ELASTIC and el_link:
             ee = w.vec[V_EA_E]
             c2 = w.vec[V_EA_C2]
             for k in range(3):
@@ -662,7 +668,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         # kappa = w x (w x d)
         _cross(wi, di, tmp)
         _cross(wi, tmp, kap[i])
-        if el_link:  # (the rigid kappa first: the stuck drogue's axial row uses it)
+        if ELASTIC and el_link:  # (the rigid kappa first: the stuck drogue's axial row uses it)
             if leaf_el:
                 for k in range(3):
                     tmp3[k] = (md * kap[i, k] - fd[k])
@@ -678,7 +684,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         _cross(wi, tmp, tmp2)
         for k in range(3):
             hv[k] += tmp2[k] - T[i, k]
-        if leaf_el:  # the drogue's Coriolis 2 w x (s_dot e), its moment about P
+        if ELASTIC and leaf_el:  # the drogue's Coriolis 2 w x (s_dot e), its moment about P
             for k in range(3):
                 tmp[k] = sd[k] + md * di[k]
             _cross(tmp, c2, tmp2)
@@ -714,7 +720,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
             Sh[i, a] = 0.0
             for b in range(3):
                 SG[i, a, b] = 0.0
-        if leaf_el:  # the stuck drogue's slide: the third coordinate s_ddot
+        if ELASTIC and leaf_el:  # the stuck drogue's slide: the third coordinate s_ddot
             _cross(sd, ee, tmp)
             for a in range(2):
                 s_ = Si[0, a] * tmp[0] + Si[1, a] * tmp[1] + Si[2, a] * tmp[2]
@@ -758,7 +764,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
                 for q_ in range(kdof):
                     s_ += SG[i, p_, a] * Ms[p_, q_] * Sh[i, q_]
             B[i, a] = -s_ + tmp2[a] + tmp[a] + bc[a] - F[i, a]
-        if leaf_el:
+        if ELASTIC and leaf_el:
             for a in range(3):
                 B[i, a] += md * c2[a]
     # ---- forward pass ----
@@ -768,7 +774,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     wd = w.vec[V_WD]
     for i in range(nbod):
         kdof = 2 if i < n else 3
-        if elastic and i == nbod - 1 and i < n:
+        if ELASTIC and elastic and i == nbod - 1 and i < n:
             kdof = 3  # the stuck drogue's slide (backward pass)
         pv = acc[i]
         for a in range(kdof):
@@ -796,7 +802,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         _cross(alp[i], d[i], tmp)
         for k in range(3):
             acc[i + 1, k] = pv[k] + tmp[k] + kap[i, k]
-        if elastic and i < n:  # the slide of the link's lower joint
+        if ELASTIC and elastic and i < n:  # the slide of the link's lower joint
             ee = w.vec[V_EA_E]
             for k in range(3):
                 ee[k] = -C[i][k, 0]
@@ -957,3 +963,9 @@ def mechanical_energy_into(x, pp, with_gravity, c, g3):
                        x[i_q_drogue(n):i_q_drogue(n) + 4], g3)
         e += 0.5 * pp[P_KTOR] * phi * phi
     return e
+
+
+# The elastic hose's right-hand side (pp[P_EA] > 0): rhs_kernel's source with ELASTIC = True.
+# Callers choose it from the plant's EA (integrate.call_rhs / call_run_kernel); rhs_kernel
+# itself ignores the hose's stretch (its elastic blocks are pruned at compile time).
+rhs_kernel_elastic = jitcache.specialised(rhs_kernel, "rhs_kernel_elastic", ELASTIC=True)

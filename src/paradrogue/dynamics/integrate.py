@@ -35,7 +35,7 @@ from ..frames import quat_multiply_parts
 from ..paper import SIM_DT_S
 from . import (
     chain,
-    jitcache,  # noqa: F401
+    jitcache,
 )
 from .actuators import rotate_strut_pairs
 from .chain import (
@@ -44,6 +44,7 @@ from .chain import (
     mechanical_energy,
     mechanical_energy_into,
     rhs_kernel,
+    rhs_kernel_elastic,
 )
 from .friction import (
     MODE_SLIP,
@@ -350,6 +351,8 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
     Python enters :func:`_run_loop` itself through :func:`call_run_kernel` (the records as
     plain tuples): one compiled layer less above rhs_kernel (about 2 s of cold compilation
     each, benchmarks/README.md "Speed round 2")."""
+    if plant.pp[chain.P_EA] > 0.0:  # the elastic hose's loop (its own right-hand side)
+        return _run_loop_elastic(x, run, ctrl, sens, plant, w, out)
     return _run_loop(x, run, ctrl, sens, plant, w, out)
 
 
@@ -574,6 +577,19 @@ def _run_loop(x, run_r, ctrl_r, sens_r, plant_r, w_r, out_r):
     return irec
 
 
+# The elastic hose's run loop (pp[P_EA] > 0): the same source with chain.rhs_kernel_elastic
+# in place of rhs_kernel, also in the inlined step helpers that call it; a rigid plant's run
+# compiles none of the elastic code (benchmarks/README.md "Cold start").
+_rk4_step_elastic = jitcache.specialised(_rk4_step, "_rk4_step_elastic",
+                                         rhs_kernel=rhs_kernel_elastic)
+_joint_after_step_elastic = jitcache.specialised(_joint_after_step, "_joint_after_step_elastic",
+                                                 rhs_kernel=rhs_kernel_elastic)
+_run_loop_elastic = jitcache.specialised(_run_loop, "_run_loop_elastic",
+                                         rhs_kernel=rhs_kernel_elastic,
+                                         _rk4_step=_rk4_step_elastic,
+                                         _joint_after_step=_joint_after_step_elastic)
+
+
 # ---- calls from Python ------------------------------------------------------------------
 # numba's dispatcher types a plain tuple of arrays in C (fingerprint) but a namedtuple through
 # its Python typeof: about 8 us more per call with the work record, which a Python-side loop
@@ -586,24 +602,31 @@ def _rhs_entry(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
                xdot)
 
 
+_rhs_entry_elastic = jitcache.specialised(_rhs_entry, "_rhs_entry_elastic",
+                                          rhs_kernel=rhs_kernel_elastic)
+
+
 def call_rhs(t: float, x: np.ndarray, u_cmd: np.ndarray, locked: int, fric_kind: int,
              e_slip: np.ndarray, plant: PlantArrays, w: WorkArrays, xdot: np.ndarray) -> None:
-    """:func:`chain.rhs_kernel` from Python (the records passed as plain tuples)."""
-    _rhs_entry(t, x, u_cmd, locked, fric_kind, e_slip, tuple(plant), tuple(w), xdot)
+    """:func:`chain.rhs_kernel` from Python (the records passed as plain tuples);
+    :func:`chain.rhs_kernel_elastic` for an elastic hose (``plant.pp[P_EA] > 0``)."""
+    entry = _rhs_entry_elastic if plant.pp[chain.P_EA] > 0.0 else _rhs_entry
+    entry(t, x, u_cmd, locked, fric_kind, e_slip, tuple(plant), tuple(w), xdot)
 
 
 def call_run_kernel(x: np.ndarray, run: RunSettings, ctrl: ControllerInputs,
                     sens: SensorInputs, plant: PlantArrays, w: WorkArrays,
                     out: RunRecords) -> int:
-    """:func:`run_kernel` from Python (the records passed as plain tuples). The loop's
+    """:func:`run_kernel` from Python (the records passed as plain tuples; the elastic
+    hose's loop for ``plant.pp[P_EA] > 0``, as in run_kernel). The loop's
     scratch lives in ``w`` and is not bounds-checked in compiled code, so its state-sized
     arrays must fit ``x`` (``chain.Work(n, plant.layout.size)``)."""
     if w.rk.shape[1] != x.size or out.x_out.shape[1] != x.size:
         raise InputError("work", (w.rk.shape[1], out.x_out.shape[1]),
                          f"the work and record arrays must be sized for the state ({x.size}): "
                          "chain.Work(plant.n_links, plant.layout.size)")
-    return _run_loop(x, tuple(run), tuple(ctrl), tuple(sens), tuple(plant), tuple(w),
-                     tuple(out))
+    loop = _run_loop_elastic if plant.pp[chain.P_EA] > 0.0 else _run_loop
+    return loop(x, tuple(run), tuple(ctrl), tuple(sens), tuple(plant), tuple(w), tuple(out))
 
 
 @dataclass(frozen=True)

@@ -5,11 +5,17 @@ changes; kernels inlined from other modules (aero, hose aerodynamics, actuators,
 forebody flow, frames) are not tracked. This guard hashes the sources the dynamics kernels
 depend on, and the availability of the optional kernels (table aerodynamics, forebody
 flow); on any change it deletes the cached kernels of the dynamics modules before they load.
+
+:func:`specialised` makes a second kernel from a kernel's source with some module globals
+replaced (a compile-time constant, or the kernels it calls): numba prunes a branch on a
+constant global before typing, so a variant compiles only the code it runs (the elastic
+hose's right-hand side and run loop, benchmarks/README.md "Cold start").
 """
 
 from __future__ import annotations
 
 import hashlib
+import types
 from pathlib import Path
 
 _PKG = Path(__file__).resolve().parent.parent
@@ -48,3 +54,41 @@ def ensure_fresh_cache() -> None:
 
 
 ensure_fresh_cache()
+
+
+def specialised(kernel, name: str, **replaced):
+    """A copy of the numba kernel ``kernel`` (a ``numba.njit`` dispatcher) named ``name``,
+    its Python function the same code with the module globals in ``replaced`` taken as
+    given (e.g. ``ELASTIC=True``, or ``rhs_kernel=rhs_kernel_elastic``) and the others as
+    they are now; compiled with the same options and cached (``cache=True``) under its own
+    name, so that each variant has its own cache entries.
+
+    Parameters
+    ----------
+    kernel : numba dispatcher
+        The kernel to copy.
+    name : str
+        The copy's name (its ``__qualname__`` and numba cache file name).
+    **replaced
+        Module globals of the copy that differ from ``kernel``'s.
+
+    Returns
+    -------
+    numba dispatcher
+        The new kernel; compiled at its first call like any ``njit`` function.
+    """
+    import numba as nb
+
+    f = kernel.py_func
+    unknown = sorted(set(replaced) - set(f.__code__.co_names))
+    if unknown:  # a misspelt name would silently leave the original in place
+        raise ValueError(f"{f.__qualname__} uses no global named {unknown}")
+    g = dict(f.__globals__)
+    g.update(replaced)
+    fn = types.FunctionType(f.__code__, g, name, f.__defaults__, f.__closure__)
+    fn.__qualname__ = name
+    fn.__module__ = f.__module__
+    fn.__doc__ = f.__doc__
+    fn.__kwdefaults__ = f.__kwdefaults__
+    opts = {k: v for k, v in kernel.targetoptions.items() if k != "nopython"}  # njit sets it
+    return nb.njit(cache=True, **opts)(fn)
