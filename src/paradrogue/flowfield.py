@@ -24,7 +24,7 @@ I_NSRC = 15
 HEADER = 16  # then n_src rows of (north_a, north_b, strength) relative to the apex
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _end_point(s, rho2):
     """A segment end point at axial offset ``s``: ``r``, ``1/r``, ``1/(r (r + s))`` (s >= 0)
     and ``1/(r (r - s))`` (s <= 0); the reciprocals 0 where not defined or r < 1e-9."""
@@ -41,7 +41,7 @@ def _end_point(s, rho2):
     return r, inv, p_, m_
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _sources_at(params, dx, dy, dz, acc):
     """Add the induced velocity at offset (dx, dy, dz) from the apex to ``acc`` (3,).
 
@@ -103,7 +103,7 @@ def _sources_at(params, dx, dy, dz, acc):
     acc[2] += ur_over_rho * dz
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def forebody_wind_ned(params, t_s, r_ned_m, out):
     """Induced air velocity [m/s] in tanker NED at point ``r_ned_m`` and time ``t_s`` into ``out``.
 
@@ -141,7 +141,7 @@ def forebody_wind_ned(params, t_s, r_ned_m, out):
         out[2] *= w
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def forebody_wind_ned_many(params, t_s, r_ned_m, out):
     """:func:`forebody_wind_ned` at times ``t_s`` (n,) and points ``r_ned_m`` (n, 3) into
     ``out`` (n, 3): the same kernel per point, in one compiled loop."""

@@ -17,7 +17,7 @@ import numba as nb
 import numpy as np
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def quat_to_dcm_into(q, c):
     """Direction-cosine matrix C_B^T (body -> NED) of unit quaternion ``q`` into ``c`` (3,3)."""
     w, x, y, z = q[0], q[1], q[2], q[3]
@@ -32,7 +32,7 @@ def quat_to_dcm_into(q, c):
     c[2, 2] = w * w - x * x - y * y + z * z
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def quat_to_dcm(q):
     """Direction-cosine matrix C_B^T (body -> NED) of a unit quaternion (scalar first)."""
     c = np.empty((3, 3))
@@ -40,7 +40,7 @@ def quat_to_dcm(q):
     return c
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def quat_derivative(q, omega_body_rad_s, out):
     """out = 0.5 * q (x) [0, omega] (standard kinematics, Eqs. 12/15 corrected)."""
     w, x, y, z = q[0], q[1], q[2], q[3]
@@ -51,7 +51,7 @@ def quat_derivative(q, omega_body_rad_s, out):
     out[3] = 0.5 * (w * s + x * r_ - y * p)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def quat_multiply(a, b):
     """Hamilton product a (x) b."""
     out = np.empty(4)
@@ -62,7 +62,7 @@ def quat_multiply(a, b):
     return out
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def quat_multiply_parts(a0, a1, a2, a3, b0, b1, b2, b3):
     """:func:`quat_multiply` on the components (a tuple): the same operations, allocating
     nothing (for kernels compiled without reference counting)."""
@@ -72,7 +72,7 @@ def quat_multiply_parts(a0, a1, a2, a3, b0, b1, b2, b3):
             a0 * b3 + a1 * b2 - a2 * b1 + a3 * b0)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def quat_normalize(q):
     """Unit quaternion with non-negative scalar part (explicit norm control)."""
     n = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
@@ -160,7 +160,7 @@ def quat_conjugate(q: np.ndarray) -> np.ndarray:
     return np.asarray(q, float) * np.array([1.0, -1.0, -1.0, -1.0])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def skew(v):
     """Cross-product matrix [v x]."""
     m = np.zeros((3, 3))

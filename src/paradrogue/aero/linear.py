@@ -27,7 +27,7 @@ from .struts import check_separation_angles, strut_scale
 COEFF_TO_SI = np.array([FT2_M2, FT2_M2, FT2_M2, FT3_M3, FT3_M3, FT3_M3])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def aero_coefficients(c0, cu, calpha, cbeta, u_deg, u0_deg, alpha0_deg, alpha_rad, beta_rad, out):
     """Eq. 1 coefficients (paper units) into ``out`` (6,). Drag row uses Eqs. 5-6 cosines."""
     da_deg = alpha_rad * 57.29577951308232 - alpha0_deg
@@ -45,7 +45,7 @@ def aero_coefficients(c0, cu, calpha, cbeta, u_deg, u0_deg, alpha0_deg, alpha_ra
         out[i] = s
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def aero_loads(c0, cu, calpha, cbeta, u_deg, u0_deg, alpha0_deg, alpha_rad, beta_rad, qbar_pa,
                to_si, out):
     """Body-axis force [N] (out[0:3]) and moment about the ball joint [N m] (out[3:6])."""
@@ -54,7 +54,7 @@ def aero_loads(c0, cu, calpha, cbeta, u_deg, u0_deg, alpha0_deg, alpha_rad, beta
         out[i] *= qbar_pa * to_si[i]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def alpha_beta_from_air_velocity(v_air_body_mps):
     """alpha, beta [rad] from the air velocity relative to the drogue in body axes (Eqs. 18-20).
 

@@ -35,7 +35,7 @@ from .struts import check_separation_angles, strut_scale
 from .windtunnel import DEFAULT_SEED, MIRROR_SIGN, WindTunnelData, generate
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _locate(grid, x):
     """Cell index i (0..n-2) and fraction t with x = grid[i] + t (grid[i+1] - grid[i]);
     outside the grid the edge cell is used with t < 0 or t > 1 (linear extrapolation)."""
@@ -51,7 +51,7 @@ def _locate(grid, x):
     return i, t
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def table_coefficients(u_grid_deg, alpha_grid_deg, beta_grid_deg, base, delta, u_deg,
                        alpha_rad, beta_rad, out):
     """Coefficients (paper units) into ``out`` (6,): base(alpha, beta) + sum_i delta_i."""
@@ -79,7 +79,7 @@ def table_coefficients(u_grid_deg, alpha_grid_deg, beta_grid_deg, base, delta, u
             out[k] += (1.0 - tu) * lo + tu * hi
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def table_loads(u_grid_deg, alpha_grid_deg, beta_grid_deg, base, delta, u_deg, alpha_rad,
                 beta_rad, qbar_pa, to_si, out):
     """Body-axis force [N] (out[0:3]) and moment about the ball joint [N m] (out[3:6])."""

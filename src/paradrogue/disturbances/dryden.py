@@ -369,7 +369,7 @@ def _psd_factor(q: np.ndarray) -> np.ndarray:
     return v * np.sqrt(np.clip(w, 0.0, None))
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _propagate(ad, g, x0, z, x_out):
     """x_out[0] = x0; x_out[k+1] = ad x_out[k] + g z[k] (state recursion)."""
     n, m = x_out.shape

@@ -31,7 +31,7 @@ from ..aero.struts import U_MAX_DEG, U_MIN_DEG
 from ..errors import InputError, check_finite, check_positive
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def actuator_rate_deg_s(u_deg, u_cmd_deg, tau_s, rate_max_deg_s):
     """Rate [deg/s] of one lagged, rate-limited actuator (Eq. 22). Requires tau_s > 0."""
     rate = (u_cmd_deg - u_deg) / tau_s
@@ -229,7 +229,7 @@ class ActuatorModel:
 PAPER_RATES_DEG_S = tuple(sorted(paper.ACTUATOR_RATE_BANDWIDTH))
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def rotate_strut_pairs(v, c, s):
     """The strut pairs' differentials ``d13 = (v3 - v1) / 2``, ``d24 = (v4 - v2) / 2``
     rotated by ``[[c, -s], [s, c]]`` (their means kept): the struts' frame turned about the

@@ -207,7 +207,17 @@ class Work:
         return self.record
 
 
-@nb.njit(cache=True, inline="always")
+# The 3 x 3 helpers (54 call sites in rhs_kernel) are inlined by LLVM, not by numba:
+# forceinline marks them alwaysinline, so the machine code is that of an inlined helper (run
+# time unchanged, trajectories bit-identical) while numba types and lowers each helper once,
+# not once per call site (inline="always" inlines numba IR: rhs_kernel's first compilation
+# about 11 -> 6 s, benchmarks/README.md "Cold start"). No reference counting, no wrappers:
+# they are called from compiled code only.
+_helper3 = nb.njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True, _nrt=False,
+                   forceinline=True)
+
+
+@_helper3
 def _cross(a, b, out):
     x = a[1] * b[2] - a[2] * b[1]
     y = a[2] * b[0] - a[0] * b[2]
@@ -215,21 +225,21 @@ def _cross(a, b, out):
     out[0], out[1], out[2] = x, y, z
 
 
-@nb.njit(cache=True, inline="always")
+@_helper3
 def _skew(v, out):
     out[0, 0], out[0, 1], out[0, 2] = 0.0, -v[2], v[1]
     out[1, 0], out[1, 1], out[1, 2] = v[2], 0.0, -v[0]
     out[2, 0], out[2, 1], out[2, 2] = -v[1], v[0], 0.0
 
 
-@nb.njit(cache=True, inline="always")
+@_helper3
 def _mm(a, b, out):
     for i in range(3):
         for j in range(3):
             out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
 
 
-@nb.njit(cache=True, inline="always")
+@_helper3
 def _mv(a, v, out):
     x = a[0, 0] * v[0] + a[0, 1] * v[1] + a[0, 2] * v[2]
     y = a[1, 0] * v[0] + a[1, 1] * v[1] + a[1, 2] * v[2]
@@ -237,7 +247,7 @@ def _mv(a, v, out):
     out[0], out[1], out[2] = x, y, z
 
 
-@nb.njit(cache=True, inline="always")
+@_helper3
 def _mtv(a, v, out):
     x = a[0, 0] * v[0] + a[1, 0] * v[1] + a[2, 0] * v[2]
     y = a[0, 1] * v[0] + a[1, 1] * v[1] + a[2, 1] * v[2]
@@ -245,7 +255,7 @@ def _mtv(a, v, out):
     out[0], out[1], out[2] = x, y, z
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def twist_of(ql, qd, grad):
     """The drogue's roll [rad] about its own x axis relative to the link: the twist
     ``phi = 2 atan2(x, w)`` of ``q_rel = conj(ql) qd = (w, x, y, z)`` in its swing-twist
@@ -271,7 +281,7 @@ def twist_of(ql, qd, grad):
     return 2.0 * math.atan2(x_, w_)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _inv_sym(m, k, out):
     """Inverse of the leading k x k (k = 2 or 3) block of m into out (rest zero)."""
     for i in range(3):
@@ -304,7 +314,7 @@ def _inv_sym(m, k, out):
 # half of a worst-case run's time (benchmarks/README.md, "Speed round 2").
 # no_cpython_wrapper: called from compiled code only (Python enters through
 # integrate.call_rhs / call_run_kernel): its wrapper is not compiled
-@nb.njit(cache=True, _nrt=False, no_cpython_wrapper=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True, _nrt=False, no_cpython_wrapper=True)
 def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     """State derivative ``xdot`` of the plant (see module doc and ``state.StateLayout``).
 
@@ -878,14 +888,14 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         xdot[iu + js] = 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def mechanical_energy(x, pp, with_gravity):
     """Kinetic (+ gravitational potential if ``with_gravity``) energy [J] of links and
     drogue at state ``x``; the drogue rate as stored (slaved to the last link when stuck)."""
     return mechanical_energy_into(x, pp, with_gravity, np.empty((3, 3)), np.empty(3))
 
 
-@nb.njit(cache=True, _nrt=False)
+@nb.njit(cache=True, no_cfunc_wrapper=True, _nrt=False)
 def mechanical_energy_into(x, pp, with_gravity, c, g3):
     """:func:`mechanical_energy` with scratch ``c`` (3, 3) and ``g3`` (3,): allocates
     nothing (the step loop's divergence check calls it at every step)."""

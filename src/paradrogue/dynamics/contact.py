@@ -40,7 +40,7 @@ P_CONTACT_K = _P["contact_stiffness_N_m"]
 P_CONTACT_C = _P["contact_damping_Ns_m"]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def contact_force_ned(t, rj, vj, pp, out):
     """Force [N, NED] of the latched probe on the drogue at the ball joint into ``out`` (3,):
     zero before the latch or with ``contact_on`` 0 (module docstring). ``rj``, ``vj``: the

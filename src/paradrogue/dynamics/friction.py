@@ -101,7 +101,7 @@ class JointFriction:
         return self.mu_kinetic * self.preload_N * self.ball_radius_m
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def normal_force_ratio(joint_force_ned, preload_N):
     """``max(1, |F_joint| / F_preload)``: the factor on M_s and M_k under joint-load
     friction (module doc)."""
@@ -109,7 +109,7 @@ def normal_force_ratio(joint_force_ned, preload_N):
     return max(1.0, f / preload_N)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def breakaway(hold_ned, m_static, e_out):
     """Stick -> slip test at a step boundary. If |M_h| > M_s, write the slip direction
     ``e = -M_h/|M_h|`` (the kinetic couple -M_k e then keeps acting along the holding moment,
@@ -122,19 +122,19 @@ def breakaway(hold_ned, m_static, e_out):
     return False
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def rate_reversed(w_rel_ned, e):
     """True if the relative rate vanished or reversed against the step's slip direction."""
     return w_rel_ned[0] * e[0] + w_rel_ned[1] * e[1] + w_rel_ned[2] * e[2] <= 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def restick_check(hold_ned, m_static):
     """Slip -> stick allowed (after the relative rate reversed) if |M_h| <= M_s."""
     return math.sqrt(hold_ned[0] ** 2 + hold_ned[1] ** 2 + hold_ned[2] ** 2) <= m_static
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def slip_direction(w_rel_ned, hold_ned, e_out):
     """Slip direction for the next step: the unit relative rate, or -M_h/|M_h| if it is 0."""
     w = math.sqrt(w_rel_ned[0] ** 2 + w_rel_ned[1] ** 2 + w_rel_ned[2] ** 2)

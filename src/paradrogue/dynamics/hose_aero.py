@@ -38,7 +38,7 @@ class HoseAeroCoefficients:
         check_range("hose_cf_tangent", self.cf_tangent, 0.0, 0.2)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def segment_aero_force(axis_unit, v_air_rel_mps, length_m, diameter_m, rho_kgpm3,
                        cd_normal, cf_tangent, out):
     """Force [N] on a hose segment, in the frame of the inputs, into ``out`` (3,).

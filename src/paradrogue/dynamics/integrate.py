@@ -75,7 +75,7 @@ CONTROL_PERIOD_S = 0.1
 OMEGA_MAX_RAD_S = 100.0  # runaway rate limit for the divergence check
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _slave_drogue(x, n, q_rel, c_l, c_d, tmp):
     """Stuck joint: q_d = q_last (x) q_rel, drogue rate = the last link's rate."""
     iq = i_q_link(n, n - 1)
@@ -98,7 +98,7 @@ def _slave_drogue(x, n, q_rel, c_l, c_d, tmp):
         x[i_omega_drogue(n) + k] = c_d[0, k] * tmp[0] + c_d[1, k] * tmp[1] + c_d[2, k] * tmp[2]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _relative_rate(x, n, c_l, c_d, wrel):
     """Drogue rate relative to the last link, NED [rad/s]."""
     iq = i_q_link(n, n - 1)
@@ -112,7 +112,7 @@ def _relative_rate(x, n, c_l, c_d, wrel):
                    - c_l[k, 1] * wy - c_l[k, 2] * wz)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _relative_quat(x, n, q_rel):
     """q_rel = conj(q_last) (x) q_d."""
     iq = i_q_link(n, n - 1)
@@ -121,7 +121,7 @@ def _relative_quat(x, n, q_rel):
         x[iq], -x[iq + 1], -x[iq + 2], -x[iq + 3], x[iqd], x[iqd + 1], x[iqd + 2], x[iqd + 3])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _normalize_quats(x, n):
     for i in range(n + 1):
         s = 0.0
@@ -134,7 +134,7 @@ def _normalize_quats(x, n):
             x[4 * i + k] *= s
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _filter_sample(ks, kf_init, diag, sens, xh, t_sens):
     """run_kernel step (sensors on, docs/estimation.md): sensor sample ``ks`` of the joint's
     east/down position (and velocity) plus its pre-generated errors, and the steady-state
@@ -164,7 +164,7 @@ def _filter_sample(ks, kf_init, diag, sens, xh, t_sens):
     return kf_init
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _law_clipped(x, iu, z, e0, e1, ctrl, ucmd, rc, rs):
     """``ucmd = clip(u_trim - K z)`` with z's position entries replaced by (e0, e1) (the
     nested saturation), rotated into the rolled struts' frame (roll-aware) and clipped to
@@ -197,7 +197,7 @@ def _law_clipped(x, iu, z, e0, e1, ctrl, ucmd, rc, rs):
     return sat
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _regulator_command(x, iu, z, nzl, n_int, ie, t_ctrl, ctrl, ucmd, rc=1.0, rs=0.0):
     """run_kernel step: the regulator's command ``u_cmd = clip(u_trim - K z)``
     (:func:`_law_clipped`), with the integrals of e_E, e_D in ``ie`` (rectangle rule) frozen
@@ -225,7 +225,7 @@ def _regulator_command(x, iu, z, nzl, n_int, ie, t_ctrl, ctrl, ucmd, rc=1.0, rs=
             _law_clipped(x, iu, z, e0, e1, ctrl, ucmd, rc, rs)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _rk4_step(t, dt, x, ucmd, locked, fk, e, plant, w, k1, k2, k3, k4, xs):
     """run_kernel step: one classical RK4 step of ``x`` (k1 already evaluated at ``t``),
     the command held, the joint mode and the slip direction frozen over the step."""
@@ -244,7 +244,7 @@ def _rk4_step(t, dt, x, ucmd, locked, fk, e, plant, w, k1, k2, k3, k4, xs):
         x[k] += dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _record_sample(out, irec, t, x, ucmd, z, mode, diag):
     """run_kernel step: record sample ``irec`` (time, state, command, the controller's
     z[0:8], joint mode, diagnostics)."""
@@ -260,7 +260,7 @@ def _record_sample(out, irec, t, x, ucmd, z, mode, diag):
         out.d_out[irec, k] = diag[k]
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _joint_after_step(t, x, ucmd, mode, fr, fk, e, m_s, plant, w, q_rel, c_l, c_d, tmp, wrel,
                       hold, xs, kw):
     """run_kernel step: the ball joint after an RK4 step: a stuck drogue re-attached exactly;
@@ -297,7 +297,7 @@ def _joint_after_step(t, x, ucmd, mode, fr, fk, e, m_s, plant, w, q_rel, c_l, c_
     return mode
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _diverged(x, n, pp, ke_max, step, status, ce, ge):
     """run_kernel step: the divergence check (non-finite state, runaway rate, runaway
     kinetic energy); fills ``status`` [code, step, channel] and returns True on one."""
@@ -324,7 +324,7 @@ def _diverged(x, n, pp, ke_max, step, status, ce, ge):
     return False
 
 
-@nb.njit(cache=True, nogil=True, _nrt=False)
+@nb.njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def run_kernel(x, run, ctrl, sens, plant, w, out):
     """Integrate ``run.n_steps`` from state ``x`` (modified in place). Records every
     ``run.rec_every`` steps and at the end into ``out``. ``out.status`` = [code, step,
@@ -359,7 +359,8 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
 # The step loop allocates nothing (its scratch is the work record's), so it is compiled
 # without numba's reference counting: the atomic incref/decref of every array view were
 # about half of a worst-case run's time (benchmarks/README.md, "Speed round 2").
-@nb.njit(cache=True, nogil=True, _nrt=False)  # nogil: a thread can show the progress
+# nogil: a thread can show the progress
+@nb.njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def _run_loop(x, run_r, ctrl_r, sens_r, plant_r, w_r, out_r):
     """:func:`run_kernel`'s step loop. The records come as the named records (from
     run_kernel) or as plain tuples (from Python, :func:`call_run_kernel`: numba types a
@@ -596,7 +597,7 @@ _run_loop_elastic = jitcache.specialised(_run_loop, "_run_loop_elastic",
 # (dynamics.loop, control.bound, linearisations) pays at every call. The Python callers
 # therefore hand the records over as plain tuples and the entry points (_rhs_entry, and
 # _run_loop itself) rebuild the named records inside numba (no copy: the same arrays).
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _rhs_entry(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, PlantArrays(*plant), WorkArrays(*w),
                xdot)

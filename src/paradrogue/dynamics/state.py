@@ -33,49 +33,49 @@ from ..errors import InputError
 
 # ---- the layout's start indices, compiled (inlined into the kernels) and used by
 # StateLayout below: one definition of where each part of x sits
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def i_q_link(n: int, i: int) -> int:
     """Start of link i's quaternion (i = 0 at the tanker)."""
     return 4 * i
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def i_q_drogue(n: int) -> int:
     """Start of the drogue's quaternion."""
     return 4 * n
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def i_w_link(n: int, i: int) -> int:
     """Start of link i's rates (omega_y, omega_z)."""
     return 4 * n + 4 + 2 * i
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def i_omega_drogue(n: int) -> int:
     """Start of the drogue's body rates."""
     return 6 * n + 4
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def i_u_act(n: int) -> int:
     """Start of the four actuator states."""
     return 6 * n + 7
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def state_size(n: int) -> int:
     """Length of x for n links."""
     return 6 * n + 11
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def i_stretch(n: int, i: int) -> int:
     """Start of link i's stretch [m] (elastic hose only)."""
     return 6 * n + 11 + i
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def i_stretch_rate(n: int, i: int) -> int:
     """Start of link i's stretch rate [m/s] (elastic hose only)."""
     return 7 * n + 11 + i

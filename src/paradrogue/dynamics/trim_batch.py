@@ -39,7 +39,7 @@ from .records import _record
 from .trim import StaticState, make_aero, static_equilibrium
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _axes(theta, psi, x, y, z):
     ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi)
     x[0], x[1], x[2] = ct * cp, ct * sp, -st
@@ -85,7 +85,7 @@ StaticsScratch = _record("StaticsScratch", STATICS_SCRATCH_FIELDS + (("out6", "(
                          "Scratch of the batch statics (the body axes, loads, moments).")
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _drogue_eval(theta, psi, u, dp, sc, res):
     """The drogue's total moment about the joint (aero + c.g. x weight) into ``sc.mtot``
     (3,), body axes; the normalised pitch/yaw residual into ``res`` (2,); loads into
@@ -114,7 +114,7 @@ def _drogue_eval(theta, psi, u, dp, sc, res):
     return alpha, beta
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _link_eval(theta, psi, fb, mb, lp, sc, res):
     """A link's moment balance about its upper end (normalised) into ``res``; its aero force
     into ``sc.a3``; its axis into ``sc.x``."""
@@ -134,7 +134,7 @@ def _link_eval(theta, psi, fb, mb, lp, sc, res):
     res[1] = (m0 * z[0] + m1 * z[1] + m2 * z[2]) / s
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _residual(kind, theta, psi, u, fb, mb, dp, lp, sc, res):
     """``kind`` 0: the drogue's residual (:func:`_drogue_eval`), 1: a link's."""
     if kind == 0:
@@ -143,7 +143,7 @@ def _residual(kind, theta, psi, u, fb, mb, dp, lp, sc, res):
         _link_eval(theta, psi, fb, mb, lp, sc, res)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _newton2(kind, t0, t1, u, fb, mb, dp, lp, sc, r, rp, rn, jac, tol):
     """Damped Newton on the two angles of one body (as trim._newton2): finite-difference
     Jacobian (h = 1e-7 rad), step halving while the residual does not fall, converged at
@@ -185,7 +185,7 @@ def _newton2(kind, t0, t1, u, fb, mb, dp, lp, sc, r, rp, rn, jac, tol):
     return t0, t1, conv, iters
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _solve_batch(u_all, warm, dp, lp, th_d0, ps_d0, n, sc, out_joint, out_ab, out_roll,
                  out_force, out_ok, out_iter):
     """Statics of every row of ``u_all`` (M, 4) [deg]; see the module docstring. ``dp`` the

@@ -31,7 +31,7 @@ W_GUST_HOSE = WIND_PARAMS.offset["gust_on_hose"]
 W_SIZE = WIND_PARAMS.size
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _gust_sample(gust, t0, dt, t, out):
     n = gust.shape[0]
     s = (t - t0) / dt
@@ -46,7 +46,7 @@ def _gust_sample(gust, t0, dt, t, out):
         out[k] += (1.0 - f) * gust[i, k] + f * gust[i + 1, k]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def wind_at(wp, gust, fb_params, t_s, r_ned_m, out, tmp3):
     """Air-mass velocity [m/s] in tanker NED at time ``t_s`` and point ``r_ned_m`` into ``out``.
 
@@ -55,14 +55,14 @@ def wind_at(wp, gust, fb_params, t_s, r_ned_m, out, tmp3):
     _wind(wp, gust, fb_params, t_s, r_ned_m, out, tmp3, True)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def wind_at_hose(wp, gust, fb_params, t_s, r_ned_m, out, tmp3):
     """:func:`wind_at` for a hose point: without the gusts if ``wp[W_GUST_HOSE] == 0``
     (the paper adds the gusts "to the airspeed at the drogue" only)."""
     _wind(wp, gust, fb_params, t_s, r_ned_m, out, tmp3, wp[W_GUST_HOSE] != 0.0)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def wind_at_hose_no_forebody(wp, gust, t_s, r_ned_m, out):
     """:func:`wind_at_hose` without the forebody flow (the kernel adds it itself when it
     evaluates the forebody once per link, ``forebody_hose_midpoint``)."""
@@ -71,7 +71,7 @@ def wind_at_hose_no_forebody(wp, gust, t_s, r_ned_m, out):
 
 # inlined into its three wrappers, which call it with literal flags (True, False, omitted):
 # a separately compiled _wind had three specialisations (benchmarks/README.md, cold start)
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _wind(wp, gust, fb_params, t_s, r_ned_m, out, tmp3, with_gust, with_forebody=True):
     out[0] = -wp[W_VTAS] + wp[W_STEADY]
     out[1] = wp[W_STEADY + 1]
