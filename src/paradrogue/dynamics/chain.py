@@ -181,11 +181,13 @@ M_XM = _M["xm"]
 M_JPL = _M["jpl"]
 M_EA_A = _M["ea_a"]
 
-# A compile-time constant of rhs_kernel (False) and of rhs_kernel_elastic (True, the same
-# source: jitcache.specialised): every elastic block of the kernel is guarded by it, so numba
-# prunes them from the rigid kernel before typing (its first compilation 15-16 -> about 11 s,
-# benchmarks/README.md "Cold start"); the elastic kernel still tests pp[P_EA] > 0 at run time.
-ELASTIC = False
+# A compile-time constant: False in rhs_kernel, True in rhs_kernel_full (the same source,
+# jitcache.specialised). It guards the optional paths: the elastic hose (pp[P_EA] > 0), the
+# table aerodynamics (pp[P_AERO] = 1) and the forebody flow at the links' midpoints
+# (pp[P_FB_MID]), so that numba prunes them from rhs_kernel before typing and the common
+# plant compiles none of them (benchmarks/README.md "Cold start"); rhs_kernel_full tests them
+# at run time, as the single kernel did. Callers choose: integrate.needs_full_kernel.
+FULL = False
 
 # friction couple kinds passed to the RHS when the drogue is free
 FRIC_NONE, FRIC_VISCOUS, FRIC_KINETIC = 0, 1, 2
@@ -366,7 +368,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     iwd = i_omega_drogue(n)
     iu = i_u_act(n)
     ea = pp[P_EA]
-    elastic = ea > 0.0  # in rhs_kernel (ELASTIC False) the elastic blocks are not compiled
+    elastic = ea > 0.0  # (in rhs_kernel, FULL False, the elastic blocks are not compiled)
     isx = i_stretch(n, 0)
     isr = i_stretch_rate(n, 0)
     tmp = w.vec[V_TMP]
@@ -393,7 +395,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         for k in range(3):
             om[i, k] = ci[k, 1] * wy + ci[k, 2] * wz
             d[i, k] = -L * ci[k, 0]
-        if ELASTIC and elastic:  # the lower joint on the stretch slider: d = (l + s) e, e = -x
+        if FULL and elastic:  # the lower joint on the stretch slider: d = (l + s) e, e = -x
             ls = L + x[isx + i]
             for k in range(3):
                 d[i, k] = -ls * ci[k, 0]
@@ -401,7 +403,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         for k in range(3):
             rj[i + 1, k] = rj[i, k] + d[i, k]
             vj[i + 1, k] = vj[i, k] + tmp[k]
-        if ELASTIC and elastic:
+        if FULL and elastic:
             sdot = x[isr + i]
             for k in range(3):
                 vj[i + 1, k] -= sdot * ci[k, 0]
@@ -436,7 +438,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         T[i, 1] = -sb[i, 0] * g
         T[i, 2] = 0.0
         if pp[P_HOSE_AERO] != 0.0:
-            if fb_mid:  # approximation: the forebody flow at the link's midpoint
+            if FULL and fb_mid:  # approximation: the forebody flow at the link's midpoint
                 for k in range(3):
                     rpos[k] = rj[i, k] - 0.5 * L * ax[k]
                 forebody_wind_ned(fbp, t, rpos, fbw)
@@ -446,7 +448,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
                     rpt[k] = -xi * ax[k]
                     rpos[k] = rj[i, k] + rpt[k]
                 _cross(om[i], rpt, tmp)
-                if fb_mid:
+                if FULL and fb_mid:
                     wind_at_hose_no_forebody(wp, gust, t, rpos, wind)
                     for k in range(3):
                         wind[k] += fbw[k]
@@ -526,12 +528,12 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     if model >= 0:
         alpha, beta = alpha_beta_from_air_velocity(vair)
         qbar = 0.5 * pp[P_RHO] * (vair[0] * vair[0] + vair[1] * vair[1] + vair[2] * vair[2])
-        if model == 0:
-            aero_loads(plant.c0, plant.cu, plant.calpha, plant.cbeta, x[iu:iu + 4], pp[P_U0],
-                       pp[P_ALPHA0], alpha, beta, qbar, pp[P_TOSI:P_TOSI + 6], a6)
-        else:
+        if FULL and model != 0:  # the tables (rhs_kernel_full only)
             _table_loads(plant.ug, plant.ag, plant.bg, plant.tbase, plant.tdelta, x[iu:iu + 4],
                          alpha, beta, qbar, pp[P_TOSI:P_TOSI + 6], a6)
+        else:
+            aero_loads(plant.c0, plant.cu, plant.calpha, plant.cbeta, x[iu:iu + 4], pp[P_U0],
+                       pp[P_ALPHA0], alpha, beta, qbar, pp[P_TOSI:P_TOSI + 6], a6)
         _mv(cd_, a6[0:3], tmp)
         _mv(cd_, a6[3:6], tmp2)
         for k in range(3):
@@ -644,7 +646,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         X = w.mat[M_XM]
         el_link = elastic and i < n
         leaf_el = el_link and i == nbod - 1  # stuck drogue riding on the last link's slider
-        if ELASTIC and el_link:
+        if FULL and el_link:
             ee = w.vec[V_EA_E]
             c2 = w.vec[V_EA_C2]
             for k in range(3):
@@ -678,7 +680,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         # kappa = w x (w x d)
         _cross(wi, di, tmp)
         _cross(wi, tmp, kap[i])
-        if ELASTIC and el_link:  # (the rigid kappa first: the stuck drogue's axial row uses it)
+        if FULL and el_link:  # (the rigid kappa first: the stuck drogue's axial row uses it)
             if leaf_el:
                 for k in range(3):
                     tmp3[k] = (md * kap[i, k] - fd[k])
@@ -694,7 +696,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         _cross(wi, tmp, tmp2)
         for k in range(3):
             hv[k] += tmp2[k] - T[i, k]
-        if ELASTIC and leaf_el:  # the drogue's Coriolis 2 w x (s_dot e), its moment about P
+        if FULL and leaf_el:  # the drogue's Coriolis 2 w x (s_dot e), its moment about P
             for k in range(3):
                 tmp[k] = sd[k] + md * di[k]
             _cross(tmp, c2, tmp2)
@@ -730,7 +732,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
             Sh[i, a] = 0.0
             for b in range(3):
                 SG[i, a, b] = 0.0
-        if ELASTIC and leaf_el:  # the stuck drogue's slide: the third coordinate s_ddot
+        if FULL and leaf_el:  # the stuck drogue's slide: the third coordinate s_ddot
             _cross(sd, ee, tmp)
             for a in range(2):
                 s_ = Si[0, a] * tmp[0] + Si[1, a] * tmp[1] + Si[2, a] * tmp[2]
@@ -774,7 +776,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
                 for q_ in range(kdof):
                     s_ += SG[i, p_, a] * Ms[p_, q_] * Sh[i, q_]
             B[i, a] = -s_ + tmp2[a] + tmp[a] + bc[a] - F[i, a]
-        if ELASTIC and leaf_el:
+        if FULL and leaf_el:
             for a in range(3):
                 B[i, a] += md * c2[a]
     # ---- forward pass ----
@@ -784,7 +786,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     wd = w.vec[V_WD]
     for i in range(nbod):
         kdof = 2 if i < n else 3
-        if ELASTIC and elastic and i == nbod - 1 and i < n:
+        if FULL and elastic and i == nbod - 1 and i < n:
             kdof = 3  # the stuck drogue's slide (backward pass)
         pv = acc[i]
         for a in range(kdof):
@@ -812,7 +814,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         _cross(alp[i], d[i], tmp)
         for k in range(3):
             acc[i + 1, k] = pv[k] + tmp[k] + kap[i, k]
-        if ELASTIC and elastic and i < n:  # the slide of the link's lower joint
+        if FULL and elastic and i < n:  # the slide of the link's lower joint
             ee = w.vec[V_EA_E]
             for k in range(3):
                 ee[k] = -C[i][k, 0]
@@ -975,7 +977,7 @@ def mechanical_energy_into(x, pp, with_gravity, c, g3):
     return e
 
 
-# The elastic hose's right-hand side (pp[P_EA] > 0): rhs_kernel's source with ELASTIC = True.
-# Callers choose it from the plant's EA (integrate.call_rhs / call_run_kernel); rhs_kernel
-# itself ignores the hose's stretch (its elastic blocks are pruned at compile time).
-rhs_kernel_elastic = jitcache.specialised(rhs_kernel, "rhs_kernel_elastic", ELASTIC=True)
+# The right-hand side with the optional paths (FULL above): rhs_kernel's source with FULL =
+# True, for the plants integrate.needs_full_kernel names; rhs_kernel itself ignores the hose's
+# stretch, the aerodynamic tables and the midpoint option (pruned at compile time).
+rhs_kernel_full = jitcache.specialised(rhs_kernel, "rhs_kernel_full", FULL=True)

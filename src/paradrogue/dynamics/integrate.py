@@ -44,7 +44,7 @@ from .chain import (
     mechanical_energy,
     mechanical_energy_into,
     rhs_kernel,
-    rhs_kernel_elastic,
+    rhs_kernel_full,
 )
 from .friction import (
     MODE_SLIP,
@@ -73,6 +73,9 @@ from .state import i_omega_drogue, i_q_drogue, i_q_link, i_u_act, i_w_link
 
 CONTROL_PERIOD_S = 0.1
 OMEGA_MAX_RAD_S = 100.0  # runaway rate limit for the divergence check
+# A compile-time constant: False in _run_loop, True in _run_loop_full (its sensor and
+# roll-aware paths; see needs_full_kernel and chain.FULL)
+FULL = False
 
 
 @nb.njit(cache=True, no_cfunc_wrapper=True)
@@ -351,8 +354,9 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
     Python enters :func:`_run_loop` itself through :func:`call_run_kernel` (the records as
     plain tuples): one compiled layer less above rhs_kernel (about 2 s of cold compilation
     each, benchmarks/README.md "Speed round 2")."""
-    if plant.pp[chain.P_EA] > 0.0:  # the elastic hose's loop (its own right-hand side)
-        return _run_loop_elastic(x, run, ctrl, sens, plant, w, out)
+    if (plant.pp[chain.P_EA] > 0.0 or int(plant.pp[chain.P_AERO]) > 0
+            or plant.pp[chain.P_FB_MID] != 0.0 or sens.ints[0] == 1 or ctrl.roll_aware == 1):
+        return _run_loop_full(x, run, ctrl, sens, plant, w, out)  # needs_full_kernel
     return _run_loop(x, run, ctrl, sens, plant, w, out)
 
 
@@ -465,7 +469,7 @@ def _run_loop(x, run_r, ctrl_r, sens_r, plant_r, w_r, out_r):
         mode_in = mode  # the mode after the previous step, before this sample's breakaway test
         locked = 1 if mode == MODE_STICK else 0
         # ---- sensor sample and filter (beyond the paper; off: perfect measurements) ----
-        if s_on == 1 and step % n_sens == 0:
+        if FULL and s_on == 1 and step % n_sens == 0:
             rhs_kernel(t, x, ucmd, locked, fk, e, plant, w, k1)
             kf_init = _filter_sample(ks, kf_init, diag, sens, xh, t_sens)
             ks += 1
@@ -484,7 +488,7 @@ def _run_loop(x, run_r, ctrl_r, sens_r, plant_r, w_r, out_r):
                 _slave_drogue(x, n, q_rel, c_l, c_d, tmp)
                 z[6] = x[iwd + 1]
                 z[7] = x[iwd + 2]
-            if s_on == 1:  # the filter's estimate (predicted over the latency), noisy z[4:8]
+            if FULL and s_on == 1:  # the filter's estimate (over the latency), noisy z[4:8]
                 if kf_init == 1:
                     for a in range(2):
                         z[a] = xh[a] + s_lat * t_sens * xh[2 + a] - r_ref[1 + a]
@@ -496,7 +500,7 @@ def _run_loop(x, run_r, ctrl_r, sens_r, plant_r, w_r, out_r):
                     z[4 + a] += s_ctl[kc, a]
                 kc += 1
             rc, rs = 1.0, 0.0
-            if ctrl.roll_aware == 1:  # measurements into the hose's frame (control/roll.py)
+            if FULL and ctrl.roll_aware == 1:  # measurements into the hose's frame (roll.py)
                 ph = diag[chain.D_TWIST]
                 rc, rs = math.cos(ph), math.sin(ph)
                 ab = z[4] + alpha_ref
@@ -578,17 +582,29 @@ def _run_loop(x, run_r, ctrl_r, sens_r, plant_r, w_r, out_r):
     return irec
 
 
-# The elastic hose's run loop (pp[P_EA] > 0): the same source with chain.rhs_kernel_elastic
-# in place of rhs_kernel, also in the inlined step helpers that call it; a rigid plant's run
-# compiles none of the elastic code (benchmarks/README.md "Cold start").
-_rk4_step_elastic = jitcache.specialised(_rk4_step, "_rk4_step_elastic",
-                                         rhs_kernel=rhs_kernel_elastic)
-_joint_after_step_elastic = jitcache.specialised(_joint_after_step, "_joint_after_step_elastic",
-                                                 rhs_kernel=rhs_kernel_elastic)
-_run_loop_elastic = jitcache.specialised(_run_loop, "_run_loop_elastic",
-                                         rhs_kernel=rhs_kernel_elastic,
-                                         _rk4_step=_rk4_step_elastic,
-                                         _joint_after_step=_joint_after_step_elastic)
+# The run loop with the optional paths: the same source with FULL = True (the sensors and
+# filter, the roll-aware measurements) and chain.rhs_kernel_full in place of rhs_kernel, also
+# in the inlined step helpers that call it; the common run compiles none of the optional code
+# (benchmarks/README.md "Cold start"). Chosen by needs_full_kernel.
+_rk4_step_full = jitcache.specialised(_rk4_step, "_rk4_step_full", rhs_kernel=rhs_kernel_full)
+_joint_after_step_full = jitcache.specialised(_joint_after_step, "_joint_after_step_full",
+                                              rhs_kernel=rhs_kernel_full)
+_run_loop_full = jitcache.specialised(_run_loop, "_run_loop_full", FULL=True,
+                                      rhs_kernel=rhs_kernel_full, _rk4_step=_rk4_step_full,
+                                      _joint_after_step=_joint_after_step_full)
+
+
+def needs_full_kernel(plant: PlantArrays, sens: SensorInputs | None = None,
+                      ctrl: ControllerInputs | None = None) -> bool:
+    """Whether a run needs the kernels with the optional paths (``rhs_kernel_full``,
+    ``_run_loop_full``): an elastic hose, table aerodynamics, the forebody flow at the links'
+    midpoints, sensors, a roll-aware controller. The others run ``rhs_kernel`` /
+    ``_run_loop``, compiled without that code (the same results: the paths are off)."""
+    pp = plant.pp
+    if pp[chain.P_EA] > 0.0 or int(pp[chain.P_AERO]) > 0 or pp[chain.P_FB_MID] != 0.0:
+        return True
+    return bool((sens is not None and sens.ints[0] == 1)
+                or (ctrl is not None and ctrl.roll_aware == 1))
 
 
 # ---- calls from Python ------------------------------------------------------------------
@@ -603,30 +619,29 @@ def _rhs_entry(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
                xdot)
 
 
-_rhs_entry_elastic = jitcache.specialised(_rhs_entry, "_rhs_entry_elastic",
-                                          rhs_kernel=rhs_kernel_elastic)
+_rhs_entry_full = jitcache.specialised(_rhs_entry, "_rhs_entry_full", rhs_kernel=rhs_kernel_full)
 
 
 def call_rhs(t: float, x: np.ndarray, u_cmd: np.ndarray, locked: int, fric_kind: int,
              e_slip: np.ndarray, plant: PlantArrays, w: WorkArrays, xdot: np.ndarray) -> None:
     """:func:`chain.rhs_kernel` from Python (the records passed as plain tuples);
-    :func:`chain.rhs_kernel_elastic` for an elastic hose (``plant.pp[P_EA] > 0``)."""
-    entry = _rhs_entry_elastic if plant.pp[chain.P_EA] > 0.0 else _rhs_entry
+    :func:`chain.rhs_kernel_full` for the plants :func:`needs_full_kernel` names."""
+    entry = _rhs_entry_full if needs_full_kernel(plant) else _rhs_entry
     entry(t, x, u_cmd, locked, fric_kind, e_slip, tuple(plant), tuple(w), xdot)
 
 
 def call_run_kernel(x: np.ndarray, run: RunSettings, ctrl: ControllerInputs,
                     sens: SensorInputs, plant: PlantArrays, w: WorkArrays,
                     out: RunRecords) -> int:
-    """:func:`run_kernel` from Python (the records passed as plain tuples; the elastic
-    hose's loop for ``plant.pp[P_EA] > 0``, as in run_kernel). The loop's
+    """:func:`run_kernel` from Python (the records passed as plain tuples; the loop with the
+    optional paths where :func:`needs_full_kernel`, as in run_kernel). The loop's
     scratch lives in ``w`` and is not bounds-checked in compiled code, so its state-sized
     arrays must fit ``x`` (``chain.Work(n, plant.layout.size)``)."""
     if w.rk.shape[1] != x.size or out.x_out.shape[1] != x.size:
         raise InputError("work", (w.rk.shape[1], out.x_out.shape[1]),
                          f"the work and record arrays must be sized for the state ({x.size}): "
                          "chain.Work(plant.n_links, plant.layout.size)")
-    loop = _run_loop_elastic if plant.pp[chain.P_EA] > 0.0 else _run_loop
+    loop = _run_loop_full if needs_full_kernel(plant, sens, ctrl) else _run_loop
     return loop(x, tuple(run), tuple(ctrl), tuple(sens), tuple(plant), tuple(w), tuple(out))
 
 

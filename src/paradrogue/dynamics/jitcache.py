@@ -8,8 +8,9 @@ flow); on any change it deletes the cached kernels of the dynamics modules befor
 
 :func:`specialised` makes a second kernel from a kernel's source with some module globals
 replaced (a compile-time constant, or the kernels it calls): numba prunes a branch on a
-constant global before typing, so a variant compiles only the code it runs (the elastic
-hose's right-hand side and run loop, benchmarks/README.md "Cold start").
+constant global before typing, so a variant compiles only the code it runs (chain.FULL and
+integrate.FULL: the right-hand side and run loop with and without their optional paths,
+benchmarks/README.md "Cold start").
 """
 
 from __future__ import annotations
@@ -59,7 +60,7 @@ ensure_fresh_cache()
 def specialised(kernel, name: str, **replaced):
     """A copy of the numba kernel ``kernel`` (a ``numba.njit`` dispatcher) named ``name``,
     its Python function the same code with the module globals in ``replaced`` taken as
-    given (e.g. ``ELASTIC=True``, or ``rhs_kernel=rhs_kernel_elastic``) and the others as
+    given (e.g. ``FULL=True``, or ``rhs_kernel=rhs_kernel_full``) and the others as
     they are now; compiled with the same options and cached (``cache=True``) under its own
     name, so that each variant has its own cache entries.
 
