@@ -80,10 +80,12 @@ def specialised(kernel, name: str, **replaced):
     """
     import numba as nb
 
+    from ..errors import InputError
+
     f = kernel.py_func
     unknown = sorted(set(replaced) - set(f.__code__.co_names))
     if unknown:  # a misspelt name would silently leave the original in place
-        raise ValueError(f"{f.__qualname__} uses no global named {unknown}")
+        raise InputError("replaced", unknown, f"{f.__qualname__} uses no such global")
     g = dict(f.__globals__)
     g.update(replaced)
     fn = types.FunctionType(f.__code__, g, name, f.__defaults__, f.__closure__)

@@ -1,0 +1,133 @@
+"""Unit tests: the kernels with and without their optional paths (benchmarks/README.md, cold
+start). ``rhs_kernel`` / ``_run_loop`` are compiled with the compile-time constant ``FULL``
+False, so numba prunes the optional paths (elastic hose, table aerodynamics, midpoint forebody
+flow, sensors, roll-aware measurements) before typing; ``*_full`` are the same sources with it
+True. Verified here: every optional path sits under a ``FULL and ...`` guard (else the common
+kernel would still compile it, or worse, an unguarded optional branch would be half pruned);
+``needs_full_kernel`` names every plant or run that uses one; numba prunes a branch on a
+constant global of a ``jitcache.specialised`` copy (an untypeable call in the pruned branch
+compiles); the helper refuses a global the function does not use."""
+
+from __future__ import annotations
+
+import ast
+import inspect
+
+import numba as nb
+import numpy as np
+import pytest
+
+from paradrogue.dynamics import chain, integrate, jitcache
+from paradrogue.dynamics.records import make_controller_inputs, make_sensor_inputs
+from paradrogue.errors import InputError
+
+
+def _guarded_names(fn_source: str, names: set[str]) -> tuple[int, list[str]]:
+    """(uses found, uses outside an ``if FULL and ...`` block) of ``names`` (called or
+    read) in a function's source."""
+    tree = ast.parse(fn_source)
+    found, bad = 0, []
+
+    def is_guard(node: ast.AST) -> bool:
+        t = getattr(node, "test", None)
+        return (isinstance(node, ast.If) and isinstance(t, ast.BoolOp)
+                and isinstance(t.op, ast.And) and isinstance(t.values[0], ast.Name)
+                and t.values[0].id == "FULL")
+
+    def walk(node: ast.AST, guarded: bool) -> None:
+        nonlocal found
+        if isinstance(node, ast.Name) and node.id in names:
+            found += 1
+            if not guarded:
+                bad.append(f"{node.id} at line {node.lineno}")
+        if is_guard(node):  # its test and orelse are not guarded, its body is
+            walk(node.test, guarded)
+            for child in node.body:
+                walk(child, True)
+            for child in node.orelse:
+                walk(child, guarded)
+            return
+        for child in ast.iter_child_nodes(node):
+            walk(child, guarded)
+
+    walk(tree, False)
+    return found, bad
+
+
+def test_optional_paths_of_rhs_kernel_are_guarded_by_full():
+    """The elastic hose's work rows and stretch indices, the table aerodynamics and the
+    midpoint forebody wind are used only inside ``if FULL and ...`` blocks of rhs_kernel."""
+    src = inspect.getsource(chain.rhs_kernel.py_func)
+    optional = {"V_EA_E", "V_EA_AE", "V_EA_B", "V_EA_C2", "M_EA_A", "isx", "isr", "ee",
+                "_table_loads", "wind_at_hose_no_forebody", "fbw"}
+    # the stretch indices and fbw are assigned (not used) outside; only their reads count
+    src = "\n".join(line for line in src.splitlines()
+                    if not line.strip().startswith(("isx =", "isr =", "fbw =")))
+    found, bad = _guarded_names(src, optional)
+    assert found >= 15  # the optional code was found
+    assert bad == []
+
+
+def test_optional_paths_of_run_loop_are_guarded_by_full():
+    """The sensor filter and the roll-aware rotation of the measurements are used only inside
+    ``if FULL and ...`` blocks of the run loop."""
+    src = inspect.getsource(integrate._run_loop.py_func)
+    found, bad = _guarded_names(src, {"_filter_sample", "rotate_strut_pairs"})
+    assert found >= 2
+    assert bad == []
+
+
+def test_needs_full_kernel_names_every_optional_path(worst_prep):
+    """The common plant and run use the lean kernels; each optional path alone asks for the
+    full ones."""
+    arrays = worst_prep.plant.arrays
+    assert not integrate.needs_full_kernel(arrays)
+    for idx, value in ((chain.P_EA, 2.5e6), (chain.P_AERO, 1.0), (chain.P_FB_MID, 1.0)):
+        pp = arrays.pp.copy()
+        pp[idx] = value
+        assert integrate.needs_full_kernel(arrays._replace(pp=pp)), idx
+    sens = integrate.sensors_off_arrays()
+    assert not integrate.needs_full_kernel(arrays, make_sensor_inputs(sens))
+    sens["ints"][0] = 1
+    assert integrate.needs_full_kernel(arrays, make_sensor_inputs(sens))
+    args = (np.zeros(4), np.zeros((4, 8)), 1, 4, np.zeros(4), np.zeros(3), 0.0, np.zeros(3))
+    assert not integrate.needs_full_kernel(arrays, None, make_controller_inputs(*args, 0))
+    assert integrate.needs_full_kernel(arrays, None, make_controller_inputs(*args, 1))
+
+
+@pytest.fixture(scope="module")
+def worst_prep():
+    from paradrogue.scenarios.run import prepare, resolve_scenario
+
+    return prepare(resolve_scenario("worst-case"), 1)
+
+
+_TOY_FLAG = False
+
+
+def _untypeable() -> None:  # a plain Python function: numba cannot type a call of it
+    pass
+
+
+@nb.njit(no_cfunc_wrapper=True)
+def _toy(x):
+    if _TOY_FLAG and x > 0.0:
+        _untypeable()
+        return -x
+    return 2.0 * x
+
+
+def test_specialised_copy_prunes_the_constant_branch():
+    """The copy with the constant False compiles although its pruned branch could not be
+    typed; with True it cannot be compiled (the branch is kept), so the copy does take the
+    replaced global."""
+    lean = jitcache.specialised(_toy, "_toy_lean", _TOY_FLAG=False)
+    assert lean(1.5) == 3.0
+    kept = jitcache.specialised(_toy, "_toy_kept", _TOY_FLAG=True)
+    with pytest.raises(nb.core.errors.TypingError):
+        kept(1.5)
+
+
+def test_specialised_refuses_an_unused_global():
+    with pytest.raises(InputError, match="replaced"):
+        jitcache.specialised(_toy, "_toy_bad", _TOY_FLAGG=True)
