@@ -47,7 +47,7 @@ from ..aero.table import table_loads as _table_loads
 from ..flowfield import forebody_wind_ned
 from ..frames import quat_derivative
 from ..frames import quat_to_dcm_into as dcm_into
-from . import jitcache  # noqa: F401
+from . import jitcache  # (also the stale-cache guard, run before the kernels load)
 from .actuators import actuator_rate_deg_s
 from .contact import contact_force_ned
 from .hose_aero import segment_aero_force
@@ -181,6 +181,14 @@ M_XM = _M["xm"]
 M_JPL = _M["jpl"]
 M_EA_A = _M["ea_a"]
 
+# A compile-time constant: False in rhs_kernel, True in rhs_kernel_full (the same source,
+# jitcache.specialised). It guards the optional paths: the elastic hose (pp[P_EA] > 0), the
+# table aerodynamics (pp[P_AERO] = 1) and the forebody flow at the links' midpoints
+# (pp[P_FB_MID]), so that numba prunes them from rhs_kernel before typing and the common
+# plant compiles none of them (benchmarks/README.md "Cold start"); rhs_kernel_full tests them
+# at run time, as the single kernel did. Callers choose: integrate.needs_full_kernel.
+FULL = False
+
 # friction couple kinds passed to the RHS when the drogue is free
 FRIC_NONE, FRIC_VISCOUS, FRIC_KINETIC = 0, 1, 2
 
@@ -201,7 +209,17 @@ class Work:
         return self.record
 
 
-@nb.njit(cache=True, inline="always")
+# The 3 x 3 helpers (54 call sites in rhs_kernel) are inlined by LLVM, not by numba:
+# forceinline marks them alwaysinline, so the machine code is that of an inlined helper (run
+# time unchanged, trajectories bit-identical) while numba types and lowers each helper once,
+# not once per call site (inline="always" inlines numba IR: rhs_kernel's first compilation
+# about 11 -> 6 s, benchmarks/README.md "Cold start"). No reference counting, no wrappers:
+# they are called from compiled code only.
+_helper3 = nb.njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True, _nrt=False,
+                   forceinline=True)
+
+
+@_helper3
 def _cross(a, b, out):
     x = a[1] * b[2] - a[2] * b[1]
     y = a[2] * b[0] - a[0] * b[2]
@@ -209,21 +227,21 @@ def _cross(a, b, out):
     out[0], out[1], out[2] = x, y, z
 
 
-@nb.njit(cache=True, inline="always")
+@_helper3
 def _skew(v, out):
     out[0, 0], out[0, 1], out[0, 2] = 0.0, -v[2], v[1]
     out[1, 0], out[1, 1], out[1, 2] = v[2], 0.0, -v[0]
     out[2, 0], out[2, 1], out[2, 2] = -v[1], v[0], 0.0
 
 
-@nb.njit(cache=True, inline="always")
+@_helper3
 def _mm(a, b, out):
     for i in range(3):
         for j in range(3):
             out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
 
 
-@nb.njit(cache=True, inline="always")
+@_helper3
 def _mv(a, v, out):
     x = a[0, 0] * v[0] + a[0, 1] * v[1] + a[0, 2] * v[2]
     y = a[1, 0] * v[0] + a[1, 1] * v[1] + a[1, 2] * v[2]
@@ -231,7 +249,7 @@ def _mv(a, v, out):
     out[0], out[1], out[2] = x, y, z
 
 
-@nb.njit(cache=True, inline="always")
+@_helper3
 def _mtv(a, v, out):
     x = a[0, 0] * v[0] + a[1, 0] * v[1] + a[2, 0] * v[2]
     y = a[0, 1] * v[0] + a[1, 1] * v[1] + a[2, 1] * v[2]
@@ -239,7 +257,7 @@ def _mtv(a, v, out):
     out[0], out[1], out[2] = x, y, z
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def twist_of(ql, qd, grad):
     """The drogue's roll [rad] about its own x axis relative to the link: the twist
     ``phi = 2 atan2(x, w)`` of ``q_rel = conj(ql) qd = (w, x, y, z)`` in its swing-twist
@@ -265,7 +283,7 @@ def twist_of(ql, qd, grad):
     return 2.0 * math.atan2(x_, w_)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _inv_sym(m, k, out):
     """Inverse of the leading k x k (k = 2 or 3) block of m into out (rest zero)."""
     for i in range(3):
@@ -298,7 +316,7 @@ def _inv_sym(m, k, out):
 # half of a worst-case run's time (benchmarks/README.md, "Speed round 2").
 # no_cpython_wrapper: called from compiled code only (Python enters through
 # integrate.call_rhs / call_run_kernel): its wrapper is not compiled
-@nb.njit(cache=True, _nrt=False, no_cpython_wrapper=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True, _nrt=False, no_cpython_wrapper=True)
 def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     """State derivative ``xdot`` of the plant (see module doc and ``state.StateLayout``).
 
@@ -350,7 +368,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     iwd = i_omega_drogue(n)
     iu = i_u_act(n)
     ea = pp[P_EA]
-    elastic = ea > 0.0
+    elastic = ea > 0.0  # (in rhs_kernel, FULL False, the elastic blocks are not compiled)
     isx = i_stretch(n, 0)
     isr = i_stretch_rate(n, 0)
     tmp = w.vec[V_TMP]
@@ -377,7 +395,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         for k in range(3):
             om[i, k] = ci[k, 1] * wy + ci[k, 2] * wz
             d[i, k] = -L * ci[k, 0]
-        if elastic:  # the lower joint on the stretch slider: d = (l + s) e, e = -x
+        if FULL and elastic:  # the lower joint on the stretch slider: d = (l + s) e, e = -x
             ls = L + x[isx + i]
             for k in range(3):
                 d[i, k] = -ls * ci[k, 0]
@@ -385,7 +403,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         for k in range(3):
             rj[i + 1, k] = rj[i, k] + d[i, k]
             vj[i + 1, k] = vj[i, k] + tmp[k]
-        if elastic:
+        if FULL and elastic:
             sdot = x[isr + i]
             for k in range(3):
                 vj[i + 1, k] -= sdot * ci[k, 0]
@@ -420,7 +438,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         T[i, 1] = -sb[i, 0] * g
         T[i, 2] = 0.0
         if pp[P_HOSE_AERO] != 0.0:
-            if fb_mid:  # approximation: the forebody flow at the link's midpoint
+            if FULL and fb_mid:  # approximation: the forebody flow at the link's midpoint
                 for k in range(3):
                     rpos[k] = rj[i, k] - 0.5 * L * ax[k]
                 forebody_wind_ned(fbp, t, rpos, fbw)
@@ -430,7 +448,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
                     rpt[k] = -xi * ax[k]
                     rpos[k] = rj[i, k] + rpt[k]
                 _cross(om[i], rpt, tmp)
-                if fb_mid:
+                if FULL and fb_mid:
                     wind_at_hose_no_forebody(wp, gust, t, rpos, wind)
                     for k in range(3):
                         wind[k] += fbw[k]
@@ -510,12 +528,12 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     if model >= 0:
         alpha, beta = alpha_beta_from_air_velocity(vair)
         qbar = 0.5 * pp[P_RHO] * (vair[0] * vair[0] + vair[1] * vair[1] + vair[2] * vair[2])
-        if model == 0:
-            aero_loads(plant.c0, plant.cu, plant.calpha, plant.cbeta, x[iu:iu + 4], pp[P_U0],
-                       pp[P_ALPHA0], alpha, beta, qbar, pp[P_TOSI:P_TOSI + 6], a6)
-        else:
+        if FULL and model != 0:  # the tables (rhs_kernel_full only)
             _table_loads(plant.ug, plant.ag, plant.bg, plant.tbase, plant.tdelta, x[iu:iu + 4],
                          alpha, beta, qbar, pp[P_TOSI:P_TOSI + 6], a6)
+        else:
+            aero_loads(plant.c0, plant.cu, plant.calpha, plant.cbeta, x[iu:iu + 4], pp[P_U0],
+                       pp[P_ALPHA0], alpha, beta, qbar, pp[P_TOSI:P_TOSI + 6], a6)
         _mv(cd_, a6[0:3], tmp)
         _mv(cd_, a6[3:6], tmp2)
         for k in range(3):
@@ -628,7 +646,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         X = w.mat[M_XM]
         el_link = elastic and i < n
         leaf_el = el_link and i == nbod - 1  # stuck drogue riding on the last link's slider
-        if el_link:
+        if FULL and el_link:
             ee = w.vec[V_EA_E]
             c2 = w.vec[V_EA_C2]
             for k in range(3):
@@ -662,7 +680,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         # kappa = w x (w x d)
         _cross(wi, di, tmp)
         _cross(wi, tmp, kap[i])
-        if el_link:  # (the rigid kappa first: the stuck drogue's axial row uses it)
+        if FULL and el_link:  # (the rigid kappa first: the stuck drogue's axial row uses it)
             if leaf_el:
                 for k in range(3):
                     tmp3[k] = (md * kap[i, k] - fd[k])
@@ -678,7 +696,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         _cross(wi, tmp, tmp2)
         for k in range(3):
             hv[k] += tmp2[k] - T[i, k]
-        if leaf_el:  # the drogue's Coriolis 2 w x (s_dot e), its moment about P
+        if FULL and leaf_el:  # the drogue's Coriolis 2 w x (s_dot e), its moment about P
             for k in range(3):
                 tmp[k] = sd[k] + md * di[k]
             _cross(tmp, c2, tmp2)
@@ -714,7 +732,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
             Sh[i, a] = 0.0
             for b in range(3):
                 SG[i, a, b] = 0.0
-        if leaf_el:  # the stuck drogue's slide: the third coordinate s_ddot
+        if FULL and leaf_el:  # the stuck drogue's slide: the third coordinate s_ddot
             _cross(sd, ee, tmp)
             for a in range(2):
                 s_ = Si[0, a] * tmp[0] + Si[1, a] * tmp[1] + Si[2, a] * tmp[2]
@@ -758,7 +776,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
                 for q_ in range(kdof):
                     s_ += SG[i, p_, a] * Ms[p_, q_] * Sh[i, q_]
             B[i, a] = -s_ + tmp2[a] + tmp[a] + bc[a] - F[i, a]
-        if leaf_el:
+        if FULL and leaf_el:
             for a in range(3):
                 B[i, a] += md * c2[a]
     # ---- forward pass ----
@@ -768,7 +786,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     wd = w.vec[V_WD]
     for i in range(nbod):
         kdof = 2 if i < n else 3
-        if elastic and i == nbod - 1 and i < n:
+        if FULL and elastic and i == nbod - 1 and i < n:
             kdof = 3  # the stuck drogue's slide (backward pass)
         pv = acc[i]
         for a in range(kdof):
@@ -796,7 +814,7 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         _cross(alp[i], d[i], tmp)
         for k in range(3):
             acc[i + 1, k] = pv[k] + tmp[k] + kap[i, k]
-        if elastic and i < n:  # the slide of the link's lower joint
+        if FULL and elastic and i < n:  # the slide of the link's lower joint
             ee = w.vec[V_EA_E]
             for k in range(3):
                 ee[k] = -C[i][k, 0]
@@ -872,14 +890,14 @@ def rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
         xdot[iu + js] = 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def mechanical_energy(x, pp, with_gravity):
     """Kinetic (+ gravitational potential if ``with_gravity``) energy [J] of links and
     drogue at state ``x``; the drogue rate as stored (slaved to the last link when stuck)."""
     return mechanical_energy_into(x, pp, with_gravity, np.empty((3, 3)), np.empty(3))
 
 
-@nb.njit(cache=True, _nrt=False)
+@nb.njit(cache=True, no_cfunc_wrapper=True, _nrt=False)
 def mechanical_energy_into(x, pp, with_gravity, c, g3):
     """:func:`mechanical_energy` with scratch ``c`` (3, 3) and ``g3`` (3,): allocates
     nothing (the step loop's divergence check calls it at every step)."""
@@ -957,3 +975,9 @@ def mechanical_energy_into(x, pp, with_gravity, c, g3):
                        x[i_q_drogue(n):i_q_drogue(n) + 4], g3)
         e += 0.5 * pp[P_KTOR] * phi * phi
     return e
+
+
+# The right-hand side with the optional paths (FULL above): rhs_kernel's source with FULL =
+# True, for the plants integrate.needs_full_kernel names; rhs_kernel itself ignores the hose's
+# stretch, the aerodynamic tables and the midpoint option (pruned at compile time).
+rhs_kernel_full = jitcache.specialised(rhs_kernel, "rhs_kernel_full", FULL=True)

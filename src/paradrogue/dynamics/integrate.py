@@ -35,7 +35,7 @@ from ..frames import quat_multiply_parts
 from ..paper import SIM_DT_S
 from . import (
     chain,
-    jitcache,  # noqa: F401
+    jitcache,
 )
 from .actuators import rotate_strut_pairs
 from .chain import (
@@ -44,6 +44,7 @@ from .chain import (
     mechanical_energy,
     mechanical_energy_into,
     rhs_kernel,
+    rhs_kernel_full,
 )
 from .friction import (
     MODE_SLIP,
@@ -72,9 +73,12 @@ from .state import i_omega_drogue, i_q_drogue, i_q_link, i_u_act, i_w_link
 
 CONTROL_PERIOD_S = 0.1
 OMEGA_MAX_RAD_S = 100.0  # runaway rate limit for the divergence check
+# A compile-time constant: False in _run_loop, True in _run_loop_full (its sensor and
+# roll-aware paths; see needs_full_kernel and chain.FULL)
+FULL = False
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _slave_drogue(x, n, q_rel, c_l, c_d, tmp):
     """Stuck joint: q_d = q_last (x) q_rel, drogue rate = the last link's rate."""
     iq = i_q_link(n, n - 1)
@@ -97,7 +101,7 @@ def _slave_drogue(x, n, q_rel, c_l, c_d, tmp):
         x[i_omega_drogue(n) + k] = c_d[0, k] * tmp[0] + c_d[1, k] * tmp[1] + c_d[2, k] * tmp[2]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _relative_rate(x, n, c_l, c_d, wrel):
     """Drogue rate relative to the last link, NED [rad/s]."""
     iq = i_q_link(n, n - 1)
@@ -111,7 +115,7 @@ def _relative_rate(x, n, c_l, c_d, wrel):
                    - c_l[k, 1] * wy - c_l[k, 2] * wz)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _relative_quat(x, n, q_rel):
     """q_rel = conj(q_last) (x) q_d."""
     iq = i_q_link(n, n - 1)
@@ -120,7 +124,7 @@ def _relative_quat(x, n, q_rel):
         x[iq], -x[iq + 1], -x[iq + 2], -x[iq + 3], x[iqd], x[iqd + 1], x[iqd + 2], x[iqd + 3])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _normalize_quats(x, n):
     for i in range(n + 1):
         s = 0.0
@@ -133,7 +137,7 @@ def _normalize_quats(x, n):
             x[4 * i + k] *= s
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _filter_sample(ks, kf_init, diag, sens, xh, t_sens):
     """run_kernel step (sensors on, docs/estimation.md): sensor sample ``ks`` of the joint's
     east/down position (and velocity) plus its pre-generated errors, and the steady-state
@@ -163,7 +167,7 @@ def _filter_sample(ks, kf_init, diag, sens, xh, t_sens):
     return kf_init
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _law_clipped(x, iu, z, e0, e1, ctrl, ucmd, rc, rs):
     """``ucmd = clip(u_trim - K z)`` with z's position entries replaced by (e0, e1) (the
     nested saturation), rotated into the rolled struts' frame (roll-aware) and clipped to
@@ -196,7 +200,7 @@ def _law_clipped(x, iu, z, e0, e1, ctrl, ucmd, rc, rs):
     return sat
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _regulator_command(x, iu, z, nzl, n_int, ie, t_ctrl, ctrl, ucmd, rc=1.0, rs=0.0):
     """run_kernel step: the regulator's command ``u_cmd = clip(u_trim - K z)``
     (:func:`_law_clipped`), with the integrals of e_E, e_D in ``ie`` (rectangle rule) frozen
@@ -224,7 +228,7 @@ def _regulator_command(x, iu, z, nzl, n_int, ie, t_ctrl, ctrl, ucmd, rc=1.0, rs=
             _law_clipped(x, iu, z, e0, e1, ctrl, ucmd, rc, rs)
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _rk4_step(t, dt, x, ucmd, locked, fk, e, plant, w, k1, k2, k3, k4, xs):
     """run_kernel step: one classical RK4 step of ``x`` (k1 already evaluated at ``t``),
     the command held, the joint mode and the slip direction frozen over the step."""
@@ -243,7 +247,7 @@ def _rk4_step(t, dt, x, ucmd, locked, fk, e, plant, w, k1, k2, k3, k4, xs):
         x[k] += dt / 6.0 * (k1[k] + 2.0 * k2[k] + 2.0 * k3[k] + k4[k])
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _record_sample(out, irec, t, x, ucmd, z, mode, diag):
     """run_kernel step: record sample ``irec`` (time, state, command, the controller's
     z[0:8], joint mode, diagnostics)."""
@@ -259,7 +263,7 @@ def _record_sample(out, irec, t, x, ucmd, z, mode, diag):
         out.d_out[irec, k] = diag[k]
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _joint_after_step(t, x, ucmd, mode, fr, fk, e, m_s, plant, w, q_rel, c_l, c_d, tmp, wrel,
                       hold, xs, kw):
     """run_kernel step: the ball joint after an RK4 step: a stuck drogue re-attached exactly;
@@ -296,7 +300,7 @@ def _joint_after_step(t, x, ucmd, mode, fr, fk, e, m_s, plant, w, q_rel, c_l, c_
     return mode
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _diverged(x, n, pp, ke_max, step, status, ce, ge):
     """run_kernel step: the divergence check (non-finite state, runaway rate, runaway
     kinetic energy); fills ``status`` [code, step, channel] and returns True on one."""
@@ -323,7 +327,7 @@ def _diverged(x, n, pp, ke_max, step, status, ce, ge):
     return False
 
 
-@nb.njit(cache=True, nogil=True, _nrt=False)
+@nb.njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def run_kernel(x, run, ctrl, sens, plant, w, out):
     """Integrate ``run.n_steps`` from state ``x`` (modified in place). Records every
     ``run.rec_every`` steps and at the end into ``out``. ``out.status`` = [code, step,
@@ -350,13 +354,17 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
     Python enters :func:`_run_loop` itself through :func:`call_run_kernel` (the records as
     plain tuples): one compiled layer less above rhs_kernel (about 2 s of cold compilation
     each, benchmarks/README.md "Speed round 2")."""
+    if (plant.pp[chain.P_EA] > 0.0 or int(plant.pp[chain.P_AERO]) > 0
+            or plant.pp[chain.P_FB_MID] != 0.0 or sens.ints[0] == 1 or ctrl.roll_aware == 1):
+        return _run_loop_full(x, run, ctrl, sens, plant, w, out)  # needs_full_kernel
     return _run_loop(x, run, ctrl, sens, plant, w, out)
 
 
 # The step loop allocates nothing (its scratch is the work record's), so it is compiled
 # without numba's reference counting: the atomic incref/decref of every array view were
 # about half of a worst-case run's time (benchmarks/README.md, "Speed round 2").
-@nb.njit(cache=True, nogil=True, _nrt=False)  # nogil: a thread can show the progress
+# nogil: a thread can show the progress
+@nb.njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def _run_loop(x, run_r, ctrl_r, sens_r, plant_r, w_r, out_r):
     """:func:`run_kernel`'s step loop. The records come as the named records (from
     run_kernel) or as plain tuples (from Python, :func:`call_run_kernel`: numba types a
@@ -461,7 +469,7 @@ def _run_loop(x, run_r, ctrl_r, sens_r, plant_r, w_r, out_r):
         mode_in = mode  # the mode after the previous step, before this sample's breakaway test
         locked = 1 if mode == MODE_STICK else 0
         # ---- sensor sample and filter (beyond the paper; off: perfect measurements) ----
-        if s_on == 1 and step % n_sens == 0:
+        if FULL and s_on == 1 and step % n_sens == 0:
             rhs_kernel(t, x, ucmd, locked, fk, e, plant, w, k1)
             kf_init = _filter_sample(ks, kf_init, diag, sens, xh, t_sens)
             ks += 1
@@ -480,7 +488,7 @@ def _run_loop(x, run_r, ctrl_r, sens_r, plant_r, w_r, out_r):
                 _slave_drogue(x, n, q_rel, c_l, c_d, tmp)
                 z[6] = x[iwd + 1]
                 z[7] = x[iwd + 2]
-            if s_on == 1:  # the filter's estimate (predicted over the latency), noisy z[4:8]
+            if FULL and s_on == 1:  # the filter's estimate (over the latency), noisy z[4:8]
                 if kf_init == 1:
                     for a in range(2):
                         z[a] = xh[a] + s_lat * t_sens * xh[2 + a] - r_ref[1 + a]
@@ -492,7 +500,7 @@ def _run_loop(x, run_r, ctrl_r, sens_r, plant_r, w_r, out_r):
                     z[4 + a] += s_ctl[kc, a]
                 kc += 1
             rc, rs = 1.0, 0.0
-            if ctrl.roll_aware == 1:  # measurements into the hose's frame (control/roll.py)
+            if FULL and ctrl.roll_aware == 1:  # measurements into the hose's frame (roll.py)
                 ph = diag[chain.D_TWIST]
                 rc, rs = math.cos(ph), math.sin(ph)
                 ab = z[4] + alpha_ref
@@ -574,36 +582,67 @@ def _run_loop(x, run_r, ctrl_r, sens_r, plant_r, w_r, out_r):
     return irec
 
 
+# The run loop with the optional paths: the same source with FULL = True (the sensors and
+# filter, the roll-aware measurements) and chain.rhs_kernel_full in place of rhs_kernel, also
+# in the inlined step helpers that call it; the common run compiles none of the optional code
+# (benchmarks/README.md "Cold start"). Chosen by needs_full_kernel.
+_rk4_step_full = jitcache.specialised(_rk4_step, "_rk4_step_full", rhs_kernel=rhs_kernel_full)
+_joint_after_step_full = jitcache.specialised(_joint_after_step, "_joint_after_step_full",
+                                              rhs_kernel=rhs_kernel_full)
+_run_loop_full = jitcache.specialised(_run_loop, "_run_loop_full", FULL=True,
+                                      rhs_kernel=rhs_kernel_full, _rk4_step=_rk4_step_full,
+                                      _joint_after_step=_joint_after_step_full)
+
+
+def needs_full_kernel(plant: PlantArrays, sens: SensorInputs | None = None,
+                      ctrl: ControllerInputs | None = None) -> bool:
+    """Whether a run needs the kernels with the optional paths (``rhs_kernel_full``,
+    ``_run_loop_full``): an elastic hose, table aerodynamics, the forebody flow at the links'
+    midpoints, sensors, a roll-aware controller. The others run ``rhs_kernel`` /
+    ``_run_loop``, compiled without that code (the same results: the paths are off)."""
+    pp = plant.pp
+    if pp[chain.P_EA] > 0.0 or int(pp[chain.P_AERO]) > 0 or pp[chain.P_FB_MID] != 0.0:
+        return True
+    return bool((sens is not None and sens.ints[0] == 1)
+                or (ctrl is not None and ctrl.roll_aware == 1))
+
+
 # ---- calls from Python ------------------------------------------------------------------
 # numba's dispatcher types a plain tuple of arrays in C (fingerprint) but a namedtuple through
 # its Python typeof: about 8 us more per call with the work record, which a Python-side loop
 # (dynamics.loop, control.bound, linearisations) pays at every call. The Python callers
 # therefore hand the records over as plain tuples and the entry points (_rhs_entry, and
 # _run_loop itself) rebuild the named records inside numba (no copy: the same arrays).
-@nb.njit(cache=True)
+@nb.njit(cache=True, no_cfunc_wrapper=True)
 def _rhs_entry(t, x, u_cmd, locked, fric_kind, e_slip, plant, w, xdot):
     rhs_kernel(t, x, u_cmd, locked, fric_kind, e_slip, PlantArrays(*plant), WorkArrays(*w),
                xdot)
 
 
+_rhs_entry_full = jitcache.specialised(_rhs_entry, "_rhs_entry_full", rhs_kernel=rhs_kernel_full)
+
+
 def call_rhs(t: float, x: np.ndarray, u_cmd: np.ndarray, locked: int, fric_kind: int,
              e_slip: np.ndarray, plant: PlantArrays, w: WorkArrays, xdot: np.ndarray) -> None:
-    """:func:`chain.rhs_kernel` from Python (the records passed as plain tuples)."""
-    _rhs_entry(t, x, u_cmd, locked, fric_kind, e_slip, tuple(plant), tuple(w), xdot)
+    """:func:`chain.rhs_kernel` from Python (the records passed as plain tuples);
+    :func:`chain.rhs_kernel_full` for the plants :func:`needs_full_kernel` names."""
+    entry = _rhs_entry_full if needs_full_kernel(plant) else _rhs_entry
+    entry(t, x, u_cmd, locked, fric_kind, e_slip, tuple(plant), tuple(w), xdot)
 
 
 def call_run_kernel(x: np.ndarray, run: RunSettings, ctrl: ControllerInputs,
                     sens: SensorInputs, plant: PlantArrays, w: WorkArrays,
                     out: RunRecords) -> int:
-    """:func:`run_kernel` from Python (the records passed as plain tuples). The loop's
+    """:func:`run_kernel` from Python (the records passed as plain tuples; the loop with the
+    optional paths where :func:`needs_full_kernel`, as in run_kernel). The loop's
     scratch lives in ``w`` and is not bounds-checked in compiled code, so its state-sized
     arrays must fit ``x`` (``chain.Work(n, plant.layout.size)``)."""
     if w.rk.shape[1] != x.size or out.x_out.shape[1] != x.size:
         raise InputError("work", (w.rk.shape[1], out.x_out.shape[1]),
                          f"the work and record arrays must be sized for the state ({x.size}): "
                          "chain.Work(plant.n_links, plant.layout.size)")
-    return _run_loop(x, tuple(run), tuple(ctrl), tuple(sens), tuple(plant), tuple(w),
-                     tuple(out))
+    loop = _run_loop_full if needs_full_kernel(plant, sens, ctrl) else _run_loop
+    return loop(x, tuple(run), tuple(ctrl), tuple(sens), tuple(plant), tuple(w), tuple(out))
 
 
 @dataclass(frozen=True)
