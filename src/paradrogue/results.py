@@ -204,6 +204,25 @@ def _dcm(q: np.ndarray) -> np.ndarray:
     ], axis=1)
 
 
+def _add_joint_position(res: SimulationResult, d: Any) -> None:
+    for k, a in enumerate("ned"):
+        res.add(f"joint_{a}_m", d.joint_ned_m[:, k], "m",
+                f"ball-joint (coupling) position, {'NED'[k]} (tanker NED)")
+
+
+def _add_actuators(res: SimulationResult, u_act_deg: np.ndarray, u_cmd_deg: np.ndarray
+                   ) -> None:
+    for k in range(4):
+        res.add(f"u{k + 1}_deg", u_act_deg[:, k], "deg",
+                f"actuator {k + 1} strut separation angle (state)")
+        res.add(f"u{k + 1}_cmd_deg", u_cmd_deg[:, k], "deg", f"actuator {k + 1} command")
+
+
+def _add_friction_mode(res: SimulationResult, mode: np.ndarray) -> None:
+    res.add("friction_mode", np.asarray(mode, dtype=float), "-",
+            "ball joint: 0 stuck, 1 slipping (or free for viscous/frictionless)")
+
+
 def metrics_channels(raw: Any, meta: dict[str, Any] | None = None) -> SimulationResult:
     """Only the channels :func:`paradrogue.metrics.metrics` reads, of a
     `paradrogue.dynamics.integrate.RawRun`: ``t_s``, ``joint_{n,e,d}_m``, ``u{k}_deg``,
@@ -214,17 +233,9 @@ def metrics_channels(raw: Any, meta: dict[str, Any] | None = None) -> Simulation
 
     t = np.asarray(raw.t_s)
     res = SimulationResult({"t_s": Channel(t, "s", "time")}, dict(meta or {}))
-    d = DiagView(raw.diag)
-    for k, a in enumerate("ned"):
-        res.add(f"joint_{a}_m", d.joint_ned_m[:, k], "m",
-                f"ball-joint (coupling) position, {'NED'[k]} (tanker NED)")
-    u_act = raw.plant.layout.unpack_state(raw.x)["u_act_deg"]
-    for k in range(4):
-        res.add(f"u{k + 1}_deg", u_act[:, k], "deg",
-                f"actuator {k + 1} strut separation angle (state)")
-        res.add(f"u{k + 1}_cmd_deg", raw.u_cmd_deg[:, k], "deg", f"actuator {k + 1} command")
-    res.add("friction_mode", np.asarray(raw.mode, dtype=float), "-",
-            "ball joint: 0 stuck, 1 slipping (or free for viscous/frictionless)")
+    _add_joint_position(res, DiagView(raw.diag))
+    _add_actuators(res, raw.plant.layout.unpack_state(raw.x)["u_act_deg"], raw.u_cmd_deg)
+    _add_friction_mode(res, raw.mode)
     return res
 
 
@@ -242,9 +253,7 @@ def from_raw_run(raw: Any, meta: dict[str, Any] | None = None) -> SimulationResu
     ql = st["link_quats"]
     qd = st["drogue_quat"]
     d = DiagView(raw.diag)
-    for k, a in enumerate("ned"):
-        res.add(f"joint_{a}_m", d.joint_ned_m[:, k], "m",
-                f"ball-joint (coupling) position, {ax[k]} (tanker NED)")
+    _add_joint_position(res, d)
     for k, a in enumerate("ned"):
         res.add(f"joint_v{a}_mps", d.joint_velocity_ned_mps[:, k], "m/s",
                 f"ball-joint velocity, {ax[k]}")
@@ -290,10 +299,7 @@ def from_raw_run(raw: Any, meta: dict[str, Any] | None = None) -> SimulationResu
     for k, a in enumerate("pqr"):
         res.add(f"drogue_{a}_rad_s", st["drogue_omega"][:, k], "rad/s",
                 f"drogue body rate {a} (relative to the tanker frame)")
-    for k in range(4):
-        res.add(f"u{k + 1}_deg", st["u_act_deg"][:, k], "deg",
-                f"actuator {k + 1} strut separation angle (state)")
-        res.add(f"u{k + 1}_cmd_deg", raw.u_cmd_deg[:, k], "deg", f"actuator {k + 1} command")
+    _add_actuators(res, st["u_act_deg"], raw.u_cmd_deg)
     for k, a in enumerate("xyz"):
         res.add(f"aero_force_{a}_N", d.aero_force_body_N[:, k], "N",
                 f"drogue aerodynamic force, body {a}")
@@ -311,8 +317,7 @@ def from_raw_run(raw: Any, meta: dict[str, Any] | None = None) -> SimulationResu
                 f"force of the tanker on the hose at the refueling point, {ax[k]}")
     res.add("hose_tension_N", d.hose_tension_N, "N",
             "hose tension at the tanker (magnitude of the tanker force)")
-    res.add("friction_mode", np.asarray(raw.mode, dtype=float), "-",
-            "ball joint: 0 stuck, 1 slipping (or free for viscous/frictionless)")
+    _add_friction_mode(res, raw.mode)
     for k, a in enumerate("ned"):
         res.add(f"joint_rel_rate_{a}_rad_s", d.joint_rel_rate_ned_rad_s[:, k], "rad/s",
                 f"drogue rate relative to the last link, {ax[k]}")
