@@ -518,8 +518,7 @@ def run_metrics(prep: Prepared) -> dict[str, Any]:
 def run_one(scenario_spec: dict, overrides: dict, seed: int) -> dict[str, Any]:
     """The campaign run function (docs/campaigns.md): the closed-loop metrics of one run of
     ``scenario_spec`` with ``overrides`` applied and turbulence ``seed``."""
-    sc = scenario_from_dict(dict(scenario_spec))
-    return run_metrics(prepare(sc, int(seed) % 2**63, None, overrides))
+    return run_one_for_scenario(scenario_spec)(overrides, seed)
 
 
 def run_one_for_scenario(scenario_spec: dict):
