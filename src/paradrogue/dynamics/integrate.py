@@ -354,10 +354,18 @@ def run_kernel(x, run, ctrl, sens, plant, w, out):
     Python enters :func:`_run_loop` itself through :func:`call_run_kernel` (the records as
     plain tuples): one compiled layer less above rhs_kernel (about 2 s of cold compilation
     each, benchmarks/README.md "Speed round 2")."""
-    if (plant.pp[chain.P_EA] > 0.0 or int(plant.pp[chain.P_AERO]) > 0
-            or plant.pp[chain.P_FB_MID] != 0.0 or sens.ints[0] == 1 or ctrl.roll_aware == 1):
-        return _run_loop_full(x, run, ctrl, sens, plant, w, out)  # needs_full_kernel
+    if _needs_full(plant.pp, sens.ints[0], ctrl.roll_aware):  # as needs_full_kernel
+        return _run_loop_full(x, run, ctrl, sens, plant, w, out)
     return _run_loop(x, run, ctrl, sens, plant, w, out)
+
+
+@nb.njit(cache=True, no_cfunc_wrapper=True)
+def _needs_full(pp, sensors_on, roll_aware):
+    """The optional paths' test (:func:`needs_full_kernel`; compiled for run_kernel, its
+    Python function for the Python callers): an elastic hose, table aerodynamics, the
+    midpoint forebody flow, sensors, a roll-aware controller."""
+    return (pp[chain.P_EA] > 0.0 or int(pp[chain.P_AERO]) > 0 or pp[chain.P_FB_MID] != 0.0
+            or sensors_on == 1 or roll_aware == 1)
 
 
 # The step loop allocates nothing (its scratch is the work record's), so it is compiled
@@ -600,11 +608,8 @@ def needs_full_kernel(plant: PlantArrays, sens: SensorInputs | None = None,
     ``_run_loop_full``): an elastic hose, table aerodynamics, the forebody flow at the links'
     midpoints, sensors, a roll-aware controller. The others run ``rhs_kernel`` /
     ``_run_loop``, compiled without that code (the same results: the paths are off)."""
-    pp = plant.pp
-    if pp[chain.P_EA] > 0.0 or int(pp[chain.P_AERO]) > 0 or pp[chain.P_FB_MID] != 0.0:
-        return True
-    return bool((sens is not None and sens.ints[0] == 1)
-                or (ctrl is not None and ctrl.roll_aware == 1))
+    return bool(_needs_full.py_func(plant.pp, 0 if sens is None else sens.ints[0],
+                                    0 if ctrl is None else ctrl.roll_aware))
 
 
 # ---- calls from Python ------------------------------------------------------------------
