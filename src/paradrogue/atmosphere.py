@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 from .errors import check_range
+from .memo import BoundedCache
 from .units import FT_M, G0_MPS2, KT_MPS
 
 T0_K = 288.15  # [K] sea-level temperature
@@ -63,25 +64,15 @@ class FlightCondition:
     density_kgpm3: float  # [kg/m^3]
 
 
-_FC_CACHE: dict = {}
-_FC_CACHE_MAX = 4096
+_FC_CACHE = BoundedCache(4096)
 
 
 def flight_condition(airspeed_kias: float, altitude_m: float = 0.0) -> FlightCondition:
     """True airspeed, Mach and dynamic pressure for ``airspeed_kias`` [kt] at ``altitude_m`` [m]."""
-    try:  # a pure function of two numbers, called several times per run: memoised
-        key = (type(airspeed_kias), airspeed_kias, type(altitude_m), altitude_m)
-        hit = _FC_CACHE.get(key)
-    except TypeError:  # unhashable input: computed (and rejected) below
-        key, hit = None, None
-    if hit is not None:
-        return hit
-    fc = _flight_condition(airspeed_kias, altitude_m)
-    if key is not None:
-        if len(_FC_CACHE) >= _FC_CACHE_MAX:
-            _FC_CACHE.clear()
-        _FC_CACHE[key] = fc
-    return fc
+    # a pure function of two numbers, called several times per run: memoised
+    return _FC_CACHE.get_or_make(
+        (type(airspeed_kias), airspeed_kias, type(altitude_m), altitude_m),
+        lambda: _flight_condition(airspeed_kias, altitude_m))
 
 
 def _flight_condition(airspeed_kias: float, altitude_m: float) -> FlightCondition:

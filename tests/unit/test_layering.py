@@ -20,7 +20,7 @@ from pathlib import Path
 PKG = Path(__file__).resolve().parents[2] / "src" / "paradrogue"
 
 LAYER = {
-    "units": 1, "frames": 1, "atmosphere": 1, "paper": 1, "errors": 1, "io": 1,
+    "units": 1, "frames": 1, "atmosphere": 1, "paper": 1, "errors": 1, "io": 1, "memo": 1,
     "protocols": 1, "plugins": 1, "flowfield": 1, "progress": 1, "resources": 1,
     "aero": 2, "mass": 2, "disturbances": 2, "dynamics": 2, "control": 2, "estimation": 2,
     "scenarios": 3, "metrics": 3, "results": 3, "capture": 3,

@@ -68,6 +68,7 @@ import numpy as np
 from scipy.linalg import expm, solve_continuous_lyapunov
 
 from ..errors import InputError, check_positive, check_range
+from ..memo import BoundedCache
 from ..paper import SHROUD_RADIUS_M, TE_STRUT_LENGTH_M
 from ..units import FT_M, KT_MPS
 
@@ -170,8 +171,7 @@ class DrydenParameters:
         }
 
 
-_PARAMS_CACHE: dict = {}
-_PARAMS_CACHE_MAX = 1024
+_PARAMS_CACHE = BoundedCache(1024)
 
 
 def dryden_parameters(intensity: str = "moderate", spec: str = "8785c", *,
@@ -180,19 +180,8 @@ def dryden_parameters(intensity: str = "moderate", spec: str = "8785c", *,
     """Sigmas and scale lengths of the standard at ``altitude_m`` [m] (above ground) and true
     airspeed ``airspeed_tas_mps`` [m/s] (memoised: a pure function, called for every run)."""
     args = (intensity, spec, altitude_m, airspeed_tas_mps, span_m)
-    try:
-        key = tuple((type(a), a) for a in args)
-        hit = _PARAMS_CACHE.get(key)
-    except TypeError:  # unhashable input: computed (and rejected) below
-        key, hit = None, None
-    if hit is not None:
-        return hit
-    p = _dryden_parameters(*args)
-    if key is not None:
-        if len(_PARAMS_CACHE) >= _PARAMS_CACHE_MAX:
-            _PARAMS_CACHE.clear()
-        _PARAMS_CACHE[key] = p
-    return p
+    return _PARAMS_CACHE.get_or_make(tuple((type(a), a) for a in args),
+                                     lambda: _dryden_parameters(*args))
 
 
 def _dryden_parameters(intensity: str, spec: str, altitude_m: float, airspeed_tas_mps: float,
@@ -414,8 +403,7 @@ class GustSeries:
                         axis=-1)
 
 
-_FILTER_CACHE: dict = {}
-_FILTER_CACHE_MAX = 64
+_FILTER_CACHE = BoundedCache(64)
 
 
 def _filters(params: DrydenParameters, dt_s: float):
@@ -425,22 +413,14 @@ def _filters(params: DrydenParameters, dt_s: float):
     differ in the seed only, and the same inputs give the same arrays, so the records are
     unchanged bit for bit.
     """
-    try:
-        key = (params, float(dt_s))
-        hit = _FILTER_CACHE.get(key)
-    except TypeError:  # unhashable parameters (e.g. a list field): not cached
-        key, hit = None, None
-    if hit is not None:
-        return hit
-    a, bm, c = continuous_model(params)
-    ad, qd = discretize(a, bm, dt_s)
-    p = stationary_covariance(a, bm)
-    out = (ad, _psd_factor(qd), _psd_factor(p), c)
-    if key is not None:
-        if len(_FILTER_CACHE) >= _FILTER_CACHE_MAX:
-            _FILTER_CACHE.clear()
-        _FILTER_CACHE[key] = out
-    return out
+    def make():
+        a, bm, c = continuous_model(params)
+        ad, qd = discretize(a, bm, dt_s)
+        p = stationary_covariance(a, bm)
+        return (ad, _psd_factor(qd), _psd_factor(p), c)
+
+    # unhashable parameters (e.g. a list field): not cached
+    return _FILTER_CACHE.get_or_make((params, dt_s), make)
 
 
 def generate_gusts(params: DrydenParameters, duration_s: float = 20.0, dt_s: float = 0.025,

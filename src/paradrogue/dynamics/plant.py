@@ -21,6 +21,7 @@ from ..aero.models import check_reference, kernel_aero, resolve_aero
 from ..atmosphere import flight_condition
 from ..errors import InputError, check_range
 from ..mass import drogue_mass_properties, hose_properties, paper_g, rod_link_inertia_about_end
+from ..memo import BoundedCache
 from . import chain
 from .actuators import ActuatorModel
 from .friction import JointFriction
@@ -303,17 +304,11 @@ def initial_state(plant: PackedPlant, link_quats, drogue_quat, u_deg,
     key = (plant.n_links, float(plant.link_length_m), bool(plant.layout.elastic), ql.tobytes(),
            qd.tobytes(), st.tobytes(), None if u is None else u.tobytes(),
            float(offset_east_m), float(offset_down_m))
-    x = _X0_CACHE.get(key)
-    if x is None:
-        x = _initial_state(plant, ql, qd, u, offset_east_m, offset_down_m, st)
-        if len(_X0_CACHE) >= _X0_CACHE_MAX:
-            _X0_CACHE.clear()
-        _X0_CACHE[key] = x
-    return x.copy()
+    return _X0_CACHE.get_or_make(key, lambda: _initial_state(
+        plant, ql, qd, u, offset_east_m, offset_down_m, st)).copy()
 
 
-_X0_CACHE: dict = {}
-_X0_CACHE_MAX = 256
+_X0_CACHE = BoundedCache(256)
 
 
 def _initial_state(plant: PackedPlant, ql, drogue_quat, u_deg, offset_east_m: float,

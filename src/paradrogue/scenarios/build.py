@@ -16,6 +16,7 @@ from ..dynamics.hose_aero import HoseAeroCoefficients
 from ..dynamics.plant import PackedPlant, PlantConfig, build_plant
 from ..errors import InputError, check_positive
 from ..mass import drogue_mass_properties
+from ..memo import BoundedCache
 from ..paper import U0_DEG
 from ..units import FT_M, IN_M, LBF_N
 from .schema import HOSE_DESIGNS, Scenario
@@ -334,24 +335,14 @@ def forebody_for(sc: Scenario, target_ned_m: np.ndarray, start_offset_m=None,
     target = tuple(float(x) for x in target_ned_m)
     # the model is immutable and the same for every seed of a scenario: made once per
     # (target, start, closure, timing, airspeed, shape), its packed array with it
-    key = (target, start, v, f.t_begin_s, fc.true_airspeed_mps, f.shape)
-    try:
-        hit = _FOREBODY_CACHE.get(key)
-    except TypeError:  # an unhashable start offset: not cached
-        key, hit = None, None
-    if hit is not None:
-        return hit
-    appr = ReceiverApproach(target, start, v, f.t_begin_s)
-    model = ForebodyModel(appr, fc.true_airspeed_mps, shape=f.shape)
-    if key is not None:
-        if len(_FOREBODY_CACHE) >= _FOREBODY_CACHE_MAX:
-            _FOREBODY_CACHE.clear()
-        _FOREBODY_CACHE[key] = model
-    return model
+    # (an unhashable start offset: not cached)
+    return _FOREBODY_CACHE.get_or_make(
+        (target, start, v, f.t_begin_s, fc.true_airspeed_mps, f.shape),
+        lambda: ForebodyModel(ReceiverApproach(target, start, v, f.t_begin_s),
+                              fc.true_airspeed_mps, shape=f.shape))
 
 
-_FOREBODY_CACHE: dict = {}
-_FOREBODY_CACHE_MAX = 256
+_FOREBODY_CACHE = BoundedCache(256)
 
 
 def sensors_for(sc: Scenario, seed: int):
