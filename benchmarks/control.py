@@ -6,7 +6,10 @@ clairvoyant bound's (``paradrogue.studies.bound``; ``--no-bound`` skips it, abou
 2 cores), each target, the best design's value and the verdict. A target above the bound is
 physically out of reach (printed so); one below it and missed is a controller's gap.
 ``--distribution 1-100`` also measures the verdicts over more seeds (MPC and lqr-ff): does a
-target met or missed on six seeds hold in the distribution? ``--json`` also prints
+target met or missed on six seeds hold in the distribution? ``--committed`` also asks, for
+the worst case, when MPC's and lqr-ff's largest errors were decided: from each design's state
+1-3 s before its largest error after 5 s, the smallest max error perfect foresight could still
+reach (``studies.station_keeping.committed_error``, about 1 min). ``--json`` also prints
 everything. Exit status 0 always: the verdicts are results.
 """
 
@@ -45,6 +48,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="also the verdicts over seeds A..B (MPC and lqr-ff; e.g. 1-100, "
                          "about 2 min): medians with bootstrap intervals and the chance that "
                          "a median of 6 random seeds misses each target")
+    ap.add_argument("--committed", action="store_true",
+                    help="also the committed error of MPC and lqr-ff in the worst case")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
     dist_seeds = None
@@ -115,9 +120,25 @@ def main(argv: list[str] | None = None) -> int:
                 cells.append(c)
             print(f"  {d['case']:>14} {d['design']:>7}  RMS {cells[0]}\n"
                   f"  {'':>14} {'':>7}  max {cells[1]}")
+    committed = None
+    if a.committed:
+        committed = sk.committed_study("worst-case", seeds=seeds,
+                                       progress=lambda m: print(f"  ... {m}", file=sys.stderr))
+        print("\nworst case: from the design's state p s before its largest error after 5 s, "
+              "the smallest max error [m] foresight could still reach (committed error)")
+        for c in committed:
+            print(f"  {c['design']:>7}  own max: median {c['median_max_error_after_5s_m']:.3f}"
+                  f" (target {c['target_max_m']:g})")
+            for i, p in enumerate(c["leads_s"]):
+                vals = " ".join(f"{r['leads'][i]['committed_max_m']:.3f}" for r in c["per_seed"])
+                med = c["median_committed_max_m"][i]
+                say = ("within the target: a continuation reaches it"
+                       if med <= c["target_max_m"] else "above the target: none found")
+                print(f"  {'':>7}  p = {p:.1f} s: seeds {vals}; median {med:.3f} ({say})")
     print(f"\n{t_table:.0f} s (the table), {time.perf_counter() - t0:.0f} s in all")
     if a.json:
-        print(json.dumps({"table": rows, "distribution": dist}, indent=1, default=float))
+        print(json.dumps({"table": rows, "distribution": dist, "committed": committed},
+                         indent=1, default=float))
     return 0
 
 

@@ -39,6 +39,10 @@ def _call(prep, **kw):
     ({"max_iterations": 0}, "max_iterations"),
     ({"tol": 0.0}, "tol"),
     ({"smoothing": -1.0}, "smoothing"),
+    ({"t0_s": float("nan")}, "t0_s"),
+    ({"t0_s": -0.1}, "t0_s"),
+    ({"t0_s": 3.0, "window_s": 2.5}, "window_s"),  # the window before the start
+    ({"t0_s": 3.0, "window_s": 5.0}, "window_s"),  # the window after the end (3 + 2 s)
 ])
 def test_bad_inputs_name_the_field(worst, kw, field):
     with pytest.raises(InputError) as ei:

@@ -68,6 +68,26 @@ def test_replay_equals_integrate_run_loop(worst_open):
     assert np.array_equal(x, rp.x[-1])
 
 
+def test_replay_from_a_later_start_is_the_tail(worst_open):
+    """``t0_s``: a replay started at t0 from the state a replay from 0 had there (and its
+    joint mode) is that replay's tail, to rounding (its times are t0 + j T instead of
+    (k + j) T): the gust and receiver records are read on the same clock (the premise of
+    studies.station_keeping.committed_error)."""
+    p = worst_open
+    rng = np.random.default_rng(11)
+    u = np.clip(p.u_deg + np.cumsum(rng.normal(0.0, 1.5, (60, 4)), axis=0), 23.0, 50.03)
+    full = bound.replay(p.plant, p.x0, u, 0.025, 0.1)
+    k = 23  # t0 = 2.3 s
+    tail = bound.replay(p.plant, full.x[k], u[k:], 0.025, 0.1, bool(full.stick[k]),
+                        t0_s=0.1 * k)
+    np.testing.assert_allclose(tail.x, full.x[k:], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(tail.joint_ned_m, full.joint_ned_m[4 * k:], rtol=0, atol=1e-11)
+    np.testing.assert_allclose(tail.t_s, full.t_s[4 * k:], rtol=0, atol=1e-12)
+    # the clock matters: the same state and commands read at t = 0 differ (other gusts)
+    wrong = bound.replay(p.plant, full.x[k], u[k:], 0.025, 0.1, bool(full.stick[k]))
+    assert np.abs(wrong.joint_ned_m - full.joint_ned_m[4 * k:]).max() > 1e-4
+
+
 def _tiny_linear(n=6, m=2, ns=3, seed=0):
     rng = np.random.default_rng(seed)
     A = np.zeros((n, ns, ns))

@@ -216,10 +216,11 @@ class Replay:
 
 
 def replay(plant: PackedPlant, x0: np.ndarray, u_cmd_deg: np.ndarray, dt_s: float,
-           period_s: float, stick_at_start: bool = True, _stepper: _Stepper | None = None
-           ) -> Replay:
+           period_s: float, stick_at_start: bool = True, _stepper: _Stepper | None = None,
+           t0_s: float = 0.0) -> Replay:
     """Run ``u_cmd_deg`` (n, 4), one command per control period (zero-order hold), in the
-    nonlinear plant from ``x0`` at t = 0 (see the module docstring for the joint mode)."""
+    nonlinear plant from ``x0`` at ``t0_s`` (the gust and receiver records' time; see the
+    module docstring for the joint mode)."""
     n_ctrl = _steps_per_period(dt_s, period_s)
     u = np.asarray(u_cmd_deg, dtype=float)
     stp = _stepper or _Stepper(plant, dt_s, n_ctrl)
@@ -236,7 +237,7 @@ def replay(plant: PackedPlant, x0: np.ndarray, u_cmd_deg: np.ndarray, dt_s: floa
     stuck = np.zeros((n, n_ctrl), dtype=bool)
     for k in range(n):
         stick[k] = s
-        xe, r, s = stp.step(xs[k], k * period_s, s, u[k])
+        xe, r, s = stp.step(xs[k], t0_s + k * period_s, s, u[k])
         hold[k], stuck[k] = stp.holds()
         if k == 0:
             rj[0] = stp.d_out.joint_ned_m[0]
@@ -246,7 +247,7 @@ def replay(plant: PackedPlant, x0: np.ndarray, u_cmd_deg: np.ndarray, dt_s: floa
             ua = stp.x_out[:n_ctrl, plant.layout.u_act]
             rates[k * n_ctrl:(k + 1) * n_ctrl] = (u[k] - ua) / tau
         xs[k + 1] = xe
-    t = np.arange(n * n_ctrl + 1) * float(dt_s)
+    t = float(t0_s) + np.arange(n * n_ctrl + 1) * float(dt_s)
     return Replay(xs, stick, t, rj, rates, slips / max(1, n * n_ctrl), hold, stuck)
 
 
@@ -281,7 +282,7 @@ def _linearise(stp: _Stepper, tg: _Tangent, rp: Replay, u: np.ndarray, period_s:
     Hu = np.zeros((n, m, 3, 4))
     for k in range(n):
         xk = rp.x[k]
-        t0 = k * period_s
+        t0 = rp.t_s[0] + k * period_s
         st = bool(rp.stick[k])
         hp = h_x.copy()
         hm = h_x.copy()
@@ -604,7 +605,7 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
                       window_s: float = 5.0, max_iterations: int = 30, tol: float = 0.10,
                       smoothing: float | None = None, trust_deg: float = 5.0,
                       stick_at_start: bool = True, keep_stuck: bool = True,
-                      penalty: float | None = None) -> BoundResult:
+                      penalty: float | None = None, t0_s: float = 0.0) -> BoundResult:
     """The best open-loop command sequence with perfect foresight (module docstring).
 
     Parameters
@@ -613,17 +614,18 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
         The plant with its disturbances (gusts, receiver) packed; its actuator model sets
         the constraints (``ap``: travel, lag ``tau``, rate limit).
     x0 : ndarray
-        Initial state at t = 0.
+        Initial state at ``t0_s``.
     reference_ned_m : array_like (3,)
         The ball joint's reference position, tanker NED [m].
     duration_s, dt_s, period_s : float
-        Run length, integration step and control period [s] (multiples of each other).
+        Run length from ``t0_s``, integration step and control period [s] (multiples of each
+        other).
     u_init_deg : array_like (4,) or (n_periods, 4)
         First guess of the commands [deg] (clipped to the travel).
     variant : {"rms", "minimax"}
         Minimise the mean square (QP) or the max (polygon-norm LP) of |e| after ``window_s``.
     window_s : float
-        Start of the cost window [s] (the paper's "within 5 s").
+        Start of the cost window [s], on the records' clock (the paper's "within 5 s").
     max_iterations : int
         Replays of candidate steps at most.
     tol : float
@@ -634,7 +636,11 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
     trust_deg : float
         Initial trust region, max |change of a command| per iteration [deg].
     stick_at_start : bool
-        The joint is stuck at t = 0.
+        The joint is stuck at ``t0_s``.
+    t0_s : float
+        Start time [s] on the gust and receiver records' clock (default 0: the run's start);
+        e.g. a closed-loop run's state at t0_s, to ask what foresight could still do from
+        there (``studies.station_keeping.committed_error``).
 
     Returns
     -------
@@ -649,8 +655,13 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
     if n < 1 or abs(n * period_s - dur) > 1e-9 * max(1.0, dur):
         raise InputError("duration_s", duration_s, f"must be a multiple of period_s = "
                          f"{period_s}")
-    if not 0.0 <= float(window_s) < dur:
-        raise InputError("window_s", window_s, f"must be within [0, duration_s = {dur})")
+    t_begin = float(t0_s)
+    if not (math.isfinite(t_begin) and t_begin >= 0.0):
+        raise InputError("t0_s", t0_s, "must be a finite time >= 0 s")
+    if not t_begin <= float(window_s) < t_begin + dur:
+        raise InputError("window_s", window_s,
+                         f"must be within [t0_s = {t_begin}, t0_s + duration_s = "
+                         f"{t_begin + dur})")
     check_positive("tol", tol)
     check_positive("trust_deg", trust_deg, "deg")
     if int(max_iterations) < 1:
@@ -692,12 +703,12 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
     tg = _Tangent(plant.layout, lagged)
     stp = _Stepper(opt_plant, dt_s, n_ctrl)
 
-    t_grid = np.arange(n * n_ctrl + 1) * float(dt_s)
+    t_grid = t_begin + np.arange(n * n_ctrl + 1) * float(dt_s)
     in_win = t_grid >= float(window_s) - 1e-9
     win = in_win[1:].reshape(n, n_ctrl)
 
     def evaluate(uu, pl=opt_plant, st=stp):
-        rp = replay(pl, x0, uu, dt_s, period_s, stick_at_start, st)
+        rp = replay(pl, x0, uu, dt_s, period_s, stick_at_start, st, t_begin)
         err = rp.joint_ned_m[:, 1:3] - ref[1:3]
         rms, mx = _metrics(err[in_win])
         v = 0.0
@@ -788,7 +799,7 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
         if not accepted:
             break
     # the result in the real plant (identical to the optimised one if the joint stayed stuck)
-    rp_true = replay(plant, x0, u, dt_s, period_s, stick_at_start)
+    rp_true = replay(plant, x0, u, dt_s, period_s, stick_at_start, t0_s=t_begin)
     err = rp_true.joint_ned_m[:, 1:3] - ref[1:3]
     rms, mx = _metrics(err[in_win])
     rates = None if rp_true.demanded_rate_deg_s is None else float(

@@ -21,7 +21,7 @@ from ..aero.struts import U_MAX_DEG, U_MIN_DEG
 from ..control.actuators import ActuatorModel, bandwidth_for_rate_hz
 from ..control.roll import RollAware
 from ..dynamics.hose_axial import axial_modes_rad_s, highest_axial_mode_rad_s
-from ..dynamics.integrate import ControllerSpec, run
+from ..dynamics.integrate import ControllerSpec, RawRun, run
 from ..dynamics.plant import PackedPlant, build_plant, initial_state
 from ..dynamics.step_size import highest_mode_rad_s, rk4_substeps
 from ..errors import InputError, warn
@@ -302,9 +302,11 @@ def simulate_prepared(prep: Prepared) -> tuple[SimulationResult, float]:
     return res, wall
 
 
-def _integrate(prep: Prepared):
+def integrate_prepared(prep: Prepared) -> RawRun:
     """The compiled closed loop (or the Python controller's segments) of ``prep``: the
-    ``RawRun``."""
+    ``RawRun`` (states, commands, joint modes and diagnostics at every record), which
+    :func:`simulate_prepared` turns into named channels; e.g. a closed loop's state at some
+    time, to continue from it (``studies.station_keeping.committed_error``)."""
     sc = prep.scenario
     if prep.py_controller is not None:
         from ..dynamics.loop import run_with_controller
@@ -337,7 +339,7 @@ def _actuators_label(prep: Prepared) -> str:
 def _simulate(prep: Prepared) -> tuple[SimulationResult, float]:
     sc = prep.scenario
     t0 = time.perf_counter()
-    raw = _integrate(prep)
+    raw = integrate_prepared(prep)
     wall = time.perf_counter() - t0
     meta = {"scenario": sc.name, "n_links": sc.hose.links, "airspeed_kias": sc.flight.airspeed_kias,
             "altitude_ft": sc.flight.altitude_ft, "dt_s": sc.run.dt_s,
@@ -492,7 +494,7 @@ def run_metrics(prep: Prepared) -> dict[str, Any]:
         sc = prep.scenario
         from ..results import metrics_channels
 
-        res = metrics_channels(_integrate(prep), {
+        res = metrics_channels(integrate_prepared(prep), {
             "actuators": _actuators_label(prep), "control_period_s": sc.controller.period_s,
             **{f"reference_joint_{a}_m": float(prep.reference_ned_m[k])
                for k, a in enumerate("ned")}})
@@ -536,8 +538,8 @@ def run_one_for_scenario(scenario_spec: dict):
 
 run_one.for_scenario = run_one_for_scenario
 
-__all__ = ["Prepared", "prepare", "run_scenario", "simulate_prepared", "run_one",
-           "run_metrics", "run_one_for_scenario",
+__all__ = ["Prepared", "prepare", "run_scenario", "simulate_prepared", "integrate_prepared",
+           "run_one", "run_metrics", "run_one_for_scenario",
            "check_campaign", "check_run_resources", "run_estimate", "resolve_scenario",
            "builtin_names", "trim_for_offset",
            "plant_config", "actuator_model", "regulator_for", "sensors_for", "CAMPAIGN_PARAMETERS",

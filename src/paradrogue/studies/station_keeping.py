@@ -283,6 +283,111 @@ def preview_study(previews_s: Sequence[float] = (0.0, 0.45, 0.7, 1.0, 2.0),
     return out
 
 
+def committed_error(case: str, family: str, seed: int,
+                    leads_s: Sequence[float] = (0.5, 1.0, 1.5, 2.0, 3.0),
+                    tail_s: float = 1.0, max_iterations: int = 20, tol: float = 0.02
+                    ) -> dict[str, Any]:
+    """When was a causal design's largest error decided? From the state the design's
+    closed loop was in ``p`` s before its largest error after 5 s (at ``t_max``), the
+    clairvoyant bound's minimax variant (control.bound, ``t0_s``): the smallest max error
+    over [max(t0, 5 s), t_max + ``tail_s``] that any command sequence from that state reaches
+    with the gusts and the receiver known in advance. Warm-started from the design's own
+    commands (their open-loop replay is the closed loop itself, to rounding). Where the
+    design's joint stays stuck over the window the optimiser keeps it stuck (control.bound,
+    ``keep_stuck``: a smooth problem); where it slips (``design_slips``) the optimiser works
+    on the stick-slip plant itself, starting from the design's own trajectory, since a
+    stuck-joint optimisation would start from another one. ``committed_max_m`` is the
+    smaller of the optimiser's replayed max and the design's, both reached by a command
+    sequence from that state: a local optimum, like the bound, so an upper estimate of the
+    smallest reachable max.
+
+    If even that exceeds a target at lead p, the miss was committed at least p s before it
+    showed: only a command placed earlier, i.e. knowledge of the gust to come, avoids it.
+
+    ``pair_authority_at_t0`` is the larger of the two opposing pairs' command difference at
+    t0 over the travel span (1: the pair at opposite stops, no further force).
+
+    Returns ``{case, design, seed, t_max_s, max_error_after_5s_m, leads: [{lead_s, t0_s,
+    error_at_t0_m, pair_authority_at_t0, design_slips, design_max_m, bound_max_m,
+    committed_max_m, converged, iterations}]}``.
+    """
+    from ..aero.struts import U_MAX_DEG, U_MIN_DEG
+    from ..control.bound import clairvoyant_bound
+    from ..dynamics.friction import MODE_STICK
+    from ..dynamics.records import DiagView
+    from ..scenarios.run import integrate_prepared, prepare
+
+    sc = case_with_design(case, family)
+    prep = prepare(sc, int(seed))
+    raw = integrate_prepared(prep)
+    T, dt = sc.controller.period_s, prep.integration_dt_s
+    n_ctrl = int(round(T / dt))
+    t = raw.t_s
+    if t.size < 2 or abs((t[1] - t[0]) - dt) > 1e-9:
+        raise InputError("run.record_every", sc.run.record_every,
+                         "committed_error needs a record at every integration step")
+    err = DiagView(raw.diag).joint_ned_m[:, 1:3] - np.asarray(prep.reference_ned_m)[1:3]
+    mag = np.hypot(err[:, 0], err[:, 1])
+    win = t >= 5.0 - 1e-9
+    i_max = int(np.flatnonzero(win)[np.argmax(mag[win])])
+    t_max = float(t[i_max])
+    t_end = float(t[-1])
+    out = {"case": case, "design": design_name(family, sc.actuators.dynamics != "ideal"),
+           "seed": int(seed), "t_max_s": t_max, "max_error_after_5s_m": float(mag[i_max]),
+           "leads": []}
+    for p in leads_s:
+        k0 = int(math.floor((t_max - float(p)) / T + 1e-9)) * n_ctrl  # on a control sample
+        k0 = max(0, k0)
+        n_per = int(math.ceil((min(t_max + tail_s, t_end) - t[k0]) / T - 1e-9))
+        n_per = min(n_per, (t.size - 1 - k0) // n_ctrl)
+        k1 = k0 + n_per * n_ctrl
+        w0 = max(float(t[k0]), 5.0)
+        stick = bool(raw.mode[k0] == MODE_STICK or (k0 > 0 and raw.mode[k0 - 1] == MODE_STICK))
+        u_seq = raw.u_cmd_deg[k0:k1:n_ctrl]
+        in_w = (t[k0:k1 + 1] >= w0 - 1e-9)
+        design_max = float(mag[k0:k1 + 1][in_w].max())
+        slips = bool(np.any(raw.mode[k0:k1 + 1] != MODE_STICK))
+        b = clairvoyant_bound(prep.plant, raw.x[k0], prep.reference_ned_m, n_per * T, dt, T,
+                              u_seq, variant="minimax", window_s=w0, t0_s=float(t[k0]),
+                              stick_at_start=stick, max_iterations=max_iterations, tol=tol,
+                              keep_stuck=not slips)
+        u_lo = max(U_MIN_DEG, prep.plant.param("u_min_deg"))
+        u_hi = min(U_MAX_DEG, prep.plant.param("u_max_deg"))
+        uc = raw.u_cmd_deg[k0]
+        pair = max(abs(uc[0] - uc[2]), abs(uc[1] - uc[3])) / (u_hi - u_lo)
+        out["leads"].append({"lead_s": float(p), "t0_s": float(t[k0]),
+                             "error_at_t0_m": float(mag[k0]),
+                             "pair_authority_at_t0": float(pair), "design_slips": slips,
+                             "design_max_m": design_max,
+                             "bound_max_m": b.replay_max_error_after_5s_m,
+                             "committed_max_m": min(design_max, b.replay_max_error_after_5s_m),
+                             "converged": b.converged, "iterations": b.iterations})
+    return out
+
+
+def committed_study(case: str = "worst-case", families: Sequence[str] = ("mpc", "lqr-ff"),
+                    seeds: Sequence[int] = SEEDS,
+                    leads_s: Sequence[float] = (1.0, 1.5, 2.0, 3.0),
+                    progress: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
+    """:func:`committed_error` per design and seed, and per lead the median over the seeds
+    of the committed max against the case's max target: the lead by which the design's
+    trajectory must have changed for the median to be reachable at all."""
+    tgt = TARGETS[case][1]
+    out = []
+    for fam in families:
+        if progress is not None:
+            progress(f"{case} {fam} committed error")
+        per = [committed_error(case, fam, s, leads_s) for s in seeds]
+        med = [_median([r["leads"][i]["committed_max_m"] for r in per])
+               for i in range(len(leads_s))]
+        out.append({"case": case, "design": per[0]["design"], "target_max_m": tgt,
+                    "seeds": [int(s) for s in seeds], "leads_s": [float(p) for p in leads_s],
+                    "median_max_error_after_5s_m": _median([r["max_error_after_5s_m"]
+                                                            for r in per]),
+                    "median_committed_max_m": med, "per_seed": per})
+    return out
+
+
 def median_interval(x: Sequence[float], n_boot: int = 2000, seed: int = 0
                     ) -> tuple[float, float]:
     """Bootstrap 95 % interval of the median (percentile method, fixed seed)."""
@@ -357,4 +462,4 @@ __all__ = ["CASES", "TARGETS", "PAPER_CLAIMS", "DESIGN_FAMILIES", "SEEDS", "case
            "design_name", "case_with_design", "run_metrics", "controller_runs", "bound_runs",
            "summarise", "verdict", "station_keeping_table", "turbulence_scale_sweep",
            "preview_study", "wilson_interval", "median_interval", "lag_mismatch_sweep",
-           "seed_distribution"]
+           "seed_distribution", "committed_error", "committed_study"]
