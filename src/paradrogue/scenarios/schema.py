@@ -18,6 +18,7 @@ import tomllib
 from pathlib import Path
 from typing import Any, Literal
 
+import numpy as np
 from pydantic import (
     BaseModel,
     ConfigDict,
@@ -37,8 +38,10 @@ from ..units import FT_M
 
 class _Section(BaseModel):
     # allow_inf_nan=False: a NaN or infinite number is refused as such ("Input should be a
-    # finite number"), not by a range check it slips through or misreports
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    # finite number"), not by a range check it slips through or misreports; strict: no
+    # coercion of a wrong type (true as 1.0, "20" as 20.0, 2.0 as the integer 2, 1 as true);
+    # numpy scalars and tuples are made plain first (scenario_from_dict)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
 
 
 class Flight(_Section):
@@ -101,6 +104,14 @@ class Drogue(_Section):
     # as the paper's Eq. 21 does (docs/dynamics.md, "Relative-wind point")
     relative_wind_point: Literal["joint", "cg"] = "joint"
 
+
+    @field_validator("struts", mode="before")
+    @classmethod
+    def _struts_int(cls, v: Any) -> Any:
+        # a Literal compares by equality: refuse true and 2.0 as the integers 1 and 2
+        if type(v) is not int:
+            raise ValueError("Input should be 1, 2 or 3 (an integer)")
+        return v
 
     @field_validator("aero")
     @classmethod
@@ -528,8 +539,25 @@ def _merge(base: dict[str, Any], upd: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _plain(value: Any) -> Any:
+    """Numpy scalars and arrays, and tuples, as the plain Python values a TOML file gives
+    (the strict validation refuses ``np.int64(2)`` for an integer and a tuple for a list)."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _plain(value.tolist())
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
 def scenario_from_dict(data: dict[str, Any]) -> Scenario:
     """Validate a parsed scenario; errors as :class:`InputError` naming the field."""
+    if not isinstance(data, dict):
+        raise InputError("scenario", data, "must be a dict of sections")
+    data = _plain(data)
     _check_keys(Scenario, data, "")
     try:
         sc = Scenario.model_validate(data)

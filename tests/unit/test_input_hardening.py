@@ -1,0 +1,68 @@
+"""Hardening against inputs no issue names: each test states the input and what must hold
+(an :class:`InputError` naming the field and the value, or the valid value kept exactly)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from paradrogue.errors import InputError
+from paradrogue.scenarios.schema import scenario_from_dict
+
+
+@pytest.mark.parametrize("data, field", [
+    ({"run": {"duration_s": True}}, "run.duration_s"),        # a bool is not 1.0
+    ({"run": {"duration_s": "20"}}, "run.duration_s"),        # a string is not 20.0
+    ({"turbulence": {"seed": 3.0}}, "turbulence.seed"),       # a float is not an integer
+    ({"turbulence": {"seed": "3"}}, "turbulence.seed"),
+    ({"turbulence": {"seed": True}}, "turbulence.seed"),
+    ({"hose": {"links": 5.0}}, "hose.links"),
+    ({"hose": {"links": "5"}}, "hose.links"),
+    ({"drogue": {"struts": True}}, "drogue.struts"),
+    ({"drogue": {"struts": 2.0}}, "drogue.struts"),
+    ({"actuators": {"holes": [True, 9, 9, 9]}}, "actuators.holes[0]"),
+    ({"actuators": {"holes": ["9", 9, 9, 9]}}, "actuators.holes[0]"),
+    ({"wind": {"steady_ned_mps": [0, True, 0]}}, "wind.steady_ned_mps[1]"),
+    ({"controller": {"enabled": "yes"}}, "controller.enabled"),
+    ({"controller": {"enabled": 1}}, "controller.enabled"),
+    ({"hose": {"full_of_fuel": "true"}}, "hose.full_of_fuel"),
+    ({"hose": {"axial_stiffness_N": "1e6"}}, "hose.axial_stiffness_N"),
+    ({"run": {"substeps": True}}, "run.substeps"),
+    ({"run": {"substeps": 2.0}}, "run.substeps"),
+    ({"run": {"record_every": 2.0}}, "run.record_every"),
+    ({"actuators": {"dynamics": "lag-rate-limit", "rate_limit_deg_s": True}},
+     "actuators.rate_limit_deg_s"),
+    ({"controller": {"design": "lqr-custom", "q_diag": [True] * 8, "r_diag": [1.0] * 4}},
+     "controller.q_diag[0]"),
+])
+def test_a_wrong_type_is_refused_not_coerced(data, field):
+    """Before: pydantic's lax mode read true as 1 (seed 1, one link, one strut), "20" as
+    20.0 and 3.0 as the integer 3; now each is an InputError naming the field."""
+    with pytest.raises(InputError) as exc:
+        scenario_from_dict(data)
+    assert exc.value.field.startswith(field), str(exc.value)
+
+
+def test_numpy_values_and_tuples_are_the_plain_values():
+    """A Python caller's numpy scalars and tuples are what TOML would give: the same
+    scenario, not refused by the strict validation."""
+    plain = scenario_from_dict({"hose": {"links": 3}, "turbulence": {"seed": 7},
+                                "actuators": {"holes": [9.0, 8.0, 9.0, 10.0]},
+                                "controller": {"enabled": True, "period_s": 0.1}})
+    numpy = scenario_from_dict({"hose": {"links": np.int64(3)},
+                                "turbulence": {"seed": np.uint32(7)},
+                                "actuators": {"holes": np.array([9.0, 8.0, 9.0, 10.0])},
+                                "controller": {"enabled": np.bool_(True),
+                                               "period_s": np.float64(0.1)}})
+    tup = scenario_from_dict({"hose": {"links": 3}, "turbulence": {"seed": 7},
+                              "actuators": {"holes": (9.0, 8.0, 9.0, 10.0)},
+                              "controller": {"enabled": True, "period_s": 0.1}})
+    assert plain == numpy == tup
+    assert type(numpy.hose.links) is int and type(numpy.controller.period_s) is float
+    # an integer where a float is expected stays allowed (TOML writes 20, not 20.0)
+    assert scenario_from_dict({"run": {"duration_s": 20}}).run.duration_s == 20.0
+
+
+def test_a_scenario_that_is_not_a_dict_is_refused():
+    with pytest.raises(InputError, match="scenario = "):
+        scenario_from_dict([("run", {})])
