@@ -66,3 +66,26 @@ def test_numpy_values_and_tuples_are_the_plain_values():
 def test_a_scenario_that_is_not_a_dict_is_refused():
     with pytest.raises(InputError, match="scenario = "):
         scenario_from_dict([("run", {})])
+
+
+@pytest.mark.parametrize("data, field, value", [
+    ({"actuators": {"holes": [9, 9, 0, 9]}}, "actuators.holes[2]", 0.0),
+    ({"actuators": {"separation_deg": [30, 30, 30, 99]}}, "actuators.separation_deg[3]", 99.0),
+    ({"actuators": {"dynamics": "lag-rate-limit", "rate_limit_deg_s": -5.0}},
+     "actuators.rate_limit_deg_s", -5.0),
+    ({"actuators": {"stuck_actuator": 2, "stuck_deg": 80.0}}, "actuators.stuck_deg", 80.0),
+    ({"joint": {"mu_static": 0.1, "mu_kinetic": 0.3}}, "joint.mu_kinetic", 0.3),
+    ({"wind": {"steady_ned_mps": [0, 40, 0]}}, "wind.steady_ned_mps[1]", 40.0),
+    ({"controller": {"design": "mpc", "horizon_s": 2.05}}, "controller.horizon_s", 2.05),
+    ({"controller": {"design": "lqr-custom", "q_diag": [1.0] * 8, "r_diag": [1, 0, 1, 1]}},
+     "controller.r_diag[1]", 0.0),
+    ({"receiver": {"enabled": True}}, "receiver.enabled", True),
+    ({"hose": {"axial_damping_Ns": 5.0}}, "hose.axial_damping_Ns", 5.0),
+])
+def test_a_cross_field_check_names_its_field_and_value(data, field, value):
+    """Before: a section-level check was reported as ``actuators = '(section)': holes[2] =
+    0.0 outside 1..12`` (the section and a placeholder); now the field and its value."""
+    with pytest.raises(InputError) as exc:
+        scenario_from_dict(data)
+    assert (exc.value.field, exc.value.value) == (field, value), str(exc.value)
+    assert "(section)" not in str(exc.value)

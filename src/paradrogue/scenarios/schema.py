@@ -83,7 +83,8 @@ class Hose(_Section):
     @model_validator(mode="after")
     def _damping_needs_elastic(self) -> Hose:
         if self.axial_damping_Ns > 0.0 and self.axial_stiffness_N == "rigid":
-            raise ValueError("axial_damping_Ns needs an elastic hose (axial_stiffness_N)")
+            raise InputError("axial_damping_Ns", self.axial_damping_Ns,
+                             "needs an elastic hose (axial_stiffness_N)")
         return self
 
     @property
@@ -142,8 +143,8 @@ class Joint(_Section):
     @model_validator(mode="after")
     def _kinetic_below_static(self) -> Joint:
         if self.mu_kinetic > self.mu_static:
-            raise ValueError(f"mu_kinetic = {self.mu_kinetic} must not exceed mu_static = "
-                             f"{self.mu_static}")
+            raise InputError("mu_kinetic", self.mu_kinetic,
+                             f"must not exceed mu_static = {self.mu_static}")
         return self
 
 
@@ -182,29 +183,36 @@ class Actuators(_Section):
     @model_validator(mode="after")
     def _one_of(self) -> Actuators:
         if self.holes is not None and self.separation_deg is not None:
-            raise ValueError("give either holes or separation_deg, not both")
+            raise InputError("separation_deg", self.separation_deg,
+                             "give either holes or separation_deg, not both")
         if self.dynamics == "ideal":
             if self.rate_limit_deg_s is not None or self.bandwidth_hz is not None:
-                raise ValueError("rate_limit_deg_s / bandwidth_hz need dynamics = "
-                                 "'lag-rate-limit' (the ideal actuator has neither)")
+                name = "rate_limit_deg_s" if self.rate_limit_deg_s is not None \
+                    else "bandwidth_hz"
+                raise InputError(name, getattr(self, name), "rate_limit_deg_s / bandwidth_hz "
+                                 "need dynamics = 'lag-rate-limit' (the ideal actuator has "
+                                 "neither)")
         else:
             if self.rate_limit_deg_s is None:
-                raise ValueError("dynamics = 'lag-rate-limit' needs rate_limit_deg_s")
+                raise InputError("dynamics", self.dynamics, "'lag-rate-limit' needs "
+                                 "rate_limit_deg_s")
             if not self.rate_limit_deg_s > 0.0 or self.rate_limit_deg_s > 1e4:
-                raise ValueError(f"rate_limit_deg_s = {self.rate_limit_deg_s} must be > 0 "
-                                 "(and <= 1e4) deg/s")
+                raise InputError("rate_limit_deg_s", self.rate_limit_deg_s,
+                                 "must be > 0 (and <= 1e4) deg/s")
             if self.bandwidth_hz is not None and not 0.0 < self.bandwidth_hz <= 100.0:
-                raise ValueError(f"bandwidth_hz = {self.bandwidth_hz} must be in (0, 100] Hz")
+                raise InputError("bandwidth_hz", self.bandwidth_hz, "must be in (0, 100] Hz")
         if (self.stuck_actuator is None) != (self.stuck_deg is None):
-            raise ValueError("a stuck fault needs both stuck_actuator (1..4) and stuck_deg")
+            name = "stuck_actuator" if self.stuck_actuator is not None else "stuck_deg"
+            raise InputError(name, getattr(self, name), "a stuck fault needs both "
+                             "stuck_actuator (1..4) and stuck_deg")
         if self.stuck_deg is not None and not U_MIN_DEG <= self.stuck_deg <= U_MAX_DEG:
-            raise ValueError(f"stuck_deg = {self.stuck_deg} outside {U_MIN_DEG}..{U_MAX_DEG}")
+            raise InputError("stuck_deg", self.stuck_deg, f"outside {U_MIN_DEG}..{U_MAX_DEG}")
         for i, h in enumerate(self.holes or []):
             if not 1.0 <= h <= 12.0:
-                raise ValueError(f"holes[{i}] = {h} outside 1..12")
+                raise InputError(f"holes[{i}]", h, "outside 1..12")
         for i, a in enumerate(self.separation_deg or []):
             if not U_MIN_DEG <= a <= U_MAX_DEG:
-                raise ValueError(f"separation_deg[{i}] = {a} outside {U_MIN_DEG}..{U_MAX_DEG}")
+                raise InputError(f"separation_deg[{i}]", a, f"outside {U_MIN_DEG}..{U_MAX_DEG}")
         return self
 
     def angles_deg(self) -> list[float]:
@@ -226,7 +234,7 @@ class Wind(_Section):
     def _bounded(self) -> Wind:
         for i, v in enumerate(self.steady_ned_mps):
             if abs(v) > 30.0:
-                raise ValueError(f"steady_ned_mps[{i}] = {v} beyond +/-30 m/s")
+                raise InputError(f"steady_ned_mps[{i}]", v, "beyond +/-30 m/s")
         return self
 
 
@@ -256,7 +264,7 @@ class Turbulence(_Section):
     @model_validator(mode="after")
     def _no_angular(self) -> Turbulence:
         if self.angular:
-            raise ValueError("angular = true: the simulator adds only the linear gusts (the "
+            raise InputError("angular", True, "the simulator adds only the linear gusts (the "
                              "paper uses no rotary gusts)")
         return self
 
@@ -377,46 +385,54 @@ class Controller(_Section):
     def _weights(self) -> Controller:
         custom = self.design == "lqr-custom"
         if self.design == "python" and not self.factory:
-            raise ValueError("design = 'python' needs factory = 'module:function'")
+            raise InputError("factory", self.factory, "design = 'python' needs factory = "
+                             "'module:function'")
         if self.factory is not None:
             if self.design != "python":
-                raise ValueError(f"factory belongs to design = 'python', not '{self.design}'")
+                raise InputError("factory", self.factory, f"belongs to design = 'python', "
+                                 f"not '{self.design}'")
             if ":" not in self.factory or self.factory.startswith(":") or \
                     self.factory.endswith(":"):
-                raise ValueError(f"factory = {self.factory!r}: must be 'module:function'")
+                raise InputError("factory", self.factory, "must be 'module:function'")
         if self.integral_action is not None and not self.design.startswith(HOSE_DESIGNS):
-            raise ValueError(f"integral_action belongs to the hose-aware designs "
-                             f"('lqr-hose', 'lqr-hose-lag', 'lqr-ff', 'lqr-ff-lag'), not "
-                             f"'{self.design}'")
+            raise InputError("integral_action", self.integral_action, f"belongs to the "
+                             f"hose-aware designs ('lqr-hose', 'lqr-hose-lag', 'lqr-ff', "
+                             f"'lqr-ff-lag'), not '{self.design}'")
         if self.design == "mpc":
             h = 2.0 if self.horizon_s is None else float(self.horizon_s)
             n = round(h / self.period_s)
             if abs(n * self.period_s - h) > 1e-9:
-                raise ValueError(f"horizon_s = {self.horizon_s}: must be a multiple of "
-                                 f"period_s = {self.period_s}")
+                raise InputError("horizon_s", h, f"must be a multiple of period_s = "
+                                 f"{self.period_s}")
             p = 0.0 if self.preview_s is None else float(self.preview_s)
             if not (0.0 <= p <= h):
-                raise ValueError(f"preview_s = {self.preview_s}: must be within 0..horizon_s "
+                raise InputError("preview_s", self.preview_s, f"must be within 0..horizon_s "
                                  f"= {h} s")
         elif self.horizon_s is not None or self.preview_s is not None:
-            raise ValueError(f"horizon_s / preview_s belong to design = 'mpc', not "
-                             f"'{self.design}'")
+            name = "horizon_s" if self.horizon_s is not None else "preview_s"
+            raise InputError(name, getattr(self, name), f"horizon_s / preview_s belong to "
+                             f"design = 'mpc', not '{self.design}'")
         if not custom and (self.q_diag is not None or self.r_diag is not None or self.lag):
-            raise ValueError(f"q_diag / r_diag / lag belong to design = 'lqr-custom'; "
-                             f"'{self.design}' uses the paper's weights (Eqs. 32-33)")
+            name = "q_diag" if self.q_diag is not None else \
+                "r_diag" if self.r_diag is not None else "lag"
+            raise InputError(name, getattr(self, name), f"q_diag / r_diag / lag belong to "
+                             f"design = 'lqr-custom'; '{self.design}' uses the paper's "
+                             f"weights (Eqs. 32-33)")
         if custom:
             if self.q_diag is None or self.r_diag is None:
-                raise ValueError("design = 'lqr-custom' needs q_diag and r_diag")
+                name = "q_diag" if self.q_diag is None else "r_diag"
+                raise InputError(name, None, "design = 'lqr-custom' needs q_diag and r_diag")
             n = 12 if self.lag else 8
             if len(self.q_diag) != n:
-                raise ValueError(f"q_diag has {len(self.q_diag)} entries, needs {n}")
+                raise InputError("q_diag", self.q_diag, f"has {len(self.q_diag)} entries, "
+                                 f"needs {n}")
             for i, q in enumerate(self.q_diag):
                 if not q >= 0.0:
-                    raise ValueError(f"q_diag[{i}] = {q}: Q must be positive semidefinite "
+                    raise InputError(f"q_diag[{i}]", q, "Q must be positive semidefinite "
                                      "(diagonal entries >= 0)")
             for i, r in enumerate(self.r_diag):
                 if not r > 0.0:
-                    raise ValueError(f"r_diag[{i}] = {r}: R must be positive definite "
+                    raise InputError(f"r_diag[{i}]", r, "R must be positive definite "
                                      "(diagonal entries > 0)")
         return self
 
@@ -493,21 +509,21 @@ class Scenario(_Section):
     @model_validator(mode="after")
     def _receiver_needs(self) -> Scenario:
         if self.receiver.enabled and not self.forebody.enabled:
-            raise ValueError("receiver.enabled needs forebody.enabled = true (the probe "
-                             "follows the forebody's approach)")
+            raise InputError("receiver.enabled", True, "needs forebody.enabled = true (the "
+                             "probe follows the forebody's approach)")
         if self.controller.receiver_mode != "off":
             if not self.receiver.enabled:
-                raise ValueError(f"controller.receiver_mode = '{self.controller.receiver_mode}'"
-                                 " needs receiver.enabled = true")
+                raise InputError("controller.receiver_mode", self.controller.receiver_mode,
+                                 "needs receiver.enabled = true")
             if self.controller.design in ("python", "mpc"):
-                raise ValueError(f"controller.receiver_mode needs an LQR design, not "
-                                 f"'{self.controller.design}'")
+                raise InputError("controller.receiver_mode", self.controller.receiver_mode,
+                                 f"needs an LQR design, not '{self.controller.design}'")
             if self.sensors.enabled:
-                raise ValueError("controller.receiver_mode runs the law as a Python "
-                                 "controller on perfect drogue measurements: sensors.enabled "
-                                 "must be false")
+                raise InputError("sensors.enabled", True, "controller.receiver_mode runs "
+                                 "the law as a Python controller on perfect drogue "
+                                 "measurements: sensors.enabled must be false")
         if self.receiver.contact and not self.receiver.enabled:
-            raise ValueError("receiver.contact needs receiver.enabled = true")
+            raise InputError("receiver.contact", True, "needs receiver.enabled = true")
         return self
 
 
@@ -566,6 +582,10 @@ def scenario_from_dict(data: dict[str, Any]) -> Scenario:
         loc = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in err["loc"])
         loc = loc.removeprefix(".")   # wind.steady_ned_mps[0], as the file's key reads
         value = err.get("input")
+        cause = (err.get("ctx") or {}).get("error")
+        if isinstance(cause, InputError):  # a model-level check names its own field
+            raise InputError(f"{loc}.{cause.field}" if loc else cause.field, cause.value,
+                             cause.why) from None
         if isinstance(value, dict):  # a model-level check: report its message only
             value = "(section)"
         raise InputError(loc or "scenario", value,
