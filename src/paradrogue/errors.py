@@ -59,6 +59,21 @@ def check_positive(field: str, value: float, unit: str = "") -> float:
     return x
 
 
+SEED_MAX = 2**63 - 1   # the largest seed every entry accepts (schema, CLI, campaigns)
+
+
+def check_seed(field: str, value: Any) -> int:
+    """Return ``value`` as an int if it is an integer (Python or numpy, not a bool) in
+    ``0..SEED_MAX``; else raise `InputError` (a float or a string is not truncated)."""
+    import numpy as np
+
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer):
+        raise InputError(field, value, "must be an integer >= 0")
+    if not 0 <= int(value) <= SEED_MAX:
+        raise InputError(field, value, f"must be within 0..2**63 - 1 = {SEED_MAX}")
+    return int(value)
+
+
 class ParadrogueWarning(UserWarning):
     """Something the user should know that does not stop the work (a duplicated or unreadable
     campaign part file skipped, runs that failed); the CLI prints it as one line on stderr."""

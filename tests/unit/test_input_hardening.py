@@ -89,3 +89,30 @@ def test_a_cross_field_check_names_its_field_and_value(data, field, value):
         scenario_from_dict(data)
     assert (exc.value.field, exc.value.value) == (field, value), str(exc.value)
     assert "(section)" not in str(exc.value)
+
+
+@pytest.mark.parametrize("seed", [1.5, 3.0, "3", True, -1, 2**63, 2**64])
+def test_a_seed_that_is_not_an_integer_in_range_is_refused(seed):
+    """Before: ``pd.simulate(sc, seed=1.5)`` ran seed 1 (``int(1.5)``), ``seed=True`` seed 1,
+    ``seed="3"`` seed 3 and ``seed=2**64`` a seed no other entry accepts (the schema and the
+    CLI stop at 2**63 - 1); now each is an InputError naming ``seed``."""
+    import paradrogue as pd
+
+    with pytest.raises(InputError) as exc:
+        pd.simulate("open-loop", seed=seed)
+    assert exc.value.field == "seed" and exc.value.value is seed
+
+
+def test_control_must_be_a_bool():
+    """Before: ``control="no"`` was truthy and ran the controller; now refused."""
+    import paradrogue as pd
+
+    with pytest.raises(InputError, match="control = 'no'"):
+        pd.simulate("worst-case", control="no")
+
+
+def test_check_seed_keeps_valid_seeds():
+    from paradrogue.errors import SEED_MAX, check_seed
+
+    assert check_seed("seed", 0) == 0 and check_seed("seed", np.int64(7)) == 7
+    assert check_seed("seed", SEED_MAX) == 2**63 - 1 and type(check_seed("s", np.uint8(3))) is int

@@ -67,7 +67,7 @@ import numba as nb
 import numpy as np
 from scipy.linalg import expm, solve_continuous_lyapunov
 
-from ..errors import InputError, check_positive, check_range
+from ..errors import InputError, check_positive, check_range, check_seed
 from ..memo import BoundedCache
 from ..paper import SHROUD_RADIUS_M, TE_STRUT_LENGTH_M
 from ..units import FT_M, KT_MPS
@@ -437,8 +437,7 @@ def generate_gusts(params: DrydenParameters, duration_s: float = 20.0, dt_s: flo
     dt = check_positive("dt_s", dt_s, "s")
     duration = check_positive("duration_s", duration_s, "s")
     cover = check_range("cover_aft_m", cover_aft_m, 0.0, None, "m")
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-        raise InputError("seed", seed, "must be an integer >= 0")
+    seed = check_seed("seed", seed)
     if t_start_s is None:
         t0 = -math.ceil(cover / params.airspeed_tas_mps / dt - 1e-9) * dt
     else:

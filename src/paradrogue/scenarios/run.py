@@ -24,7 +24,7 @@ from ..dynamics.hose_axial import axial_modes_rad_s, highest_axial_mode_rad_s
 from ..dynamics.integrate import ControllerSpec, run
 from ..dynamics.plant import PackedPlant, build_plant, initial_state
 from ..dynamics.step_size import highest_mode_rad_s, rk4_substeps
-from ..errors import InputError, warn
+from ..errors import InputError, check_seed, warn
 from ..frames import quat_from_euler, quat_multiply
 from ..paper import U0_DEG
 from ..results import SimulationResult, from_raw_run
@@ -154,7 +154,10 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
                 update={"enabled": True})})
     ov = dict(overrides or {})
     sc = _apply_scenario_overrides(sc, ov)
-    seed = sc.turbulence.seed if seed is None else int(seed)
+    seed = sc.turbulence.seed if seed is None else check_seed("seed", seed)
+    if control is not None and not isinstance(control, bool | np.bool_):
+        raise InputError("control", control, "must be True, False or None (the scenario's "
+                         "controller.enabled)")
     ctrl_on = sc.controller.enabled if control is None else bool(control) and \
         sc.controller.enabled
     c = sc.controller
