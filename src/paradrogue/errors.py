@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 
@@ -57,6 +59,22 @@ def check_positive(field: str, value: float, unit: str = "") -> float:
     if x <= 0.0:
         raise InputError(field, value, f"must be > 0{(' ' + unit) if unit else ''}")
     return x
+
+
+@contextmanager
+def plugin_call(field: str, obj: Any, what: str) -> Iterator[None]:
+    """Run a call into a user's plug-in (a controller's ``step``, a wind source's ``at``, an
+    aero model's ``coefficients``, a factory): an exception it raises, other than a
+    paradrogue error, becomes an `InputError` naming ``field``, the object's class and
+    ``what`` was called, chained to the original (``from``) so Python still shows the
+    user's traceback, and the CLI prints one line."""
+    try:
+        yield
+    except ParadrogueError:
+        raise
+    except Exception as exc:
+        name = obj if isinstance(obj, str) else type(obj).__name__
+        raise InputError(field, name, f"{what} raised {type(exc).__name__}: {exc}") from exc
 
 
 SEED_MAX = 2**63 - 1   # the largest seed every entry accepts (schema, CLI, campaigns)

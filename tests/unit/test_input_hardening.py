@@ -116,3 +116,115 @@ def test_check_seed_keeps_valid_seeds():
 
     assert check_seed("seed", 0) == 0 and check_seed("seed", np.int64(7)) == 7
     assert check_seed("seed", SEED_MAX) == 2**63 - 1 and type(check_seed("s", np.uint8(3))) is int
+
+
+# ------------------------------------------------------------------ plug-ins (interfaces.md)
+
+class _Hold:
+    """A controller holding the trim setting; ``fail_at_s`` makes its step raise then, and
+    ``shape`` reshapes its command."""
+
+    period_s = 0.1
+
+    def __init__(self, fail_at_s: float | None = None, shape: tuple | None = None) -> None:
+        self.fail_at_s, self.shape = fail_at_s, shape
+
+    def reset(self, ctx):
+        self.u = np.asarray(ctx.u_trim_deg, float)
+
+    def step(self, t_s, meas):
+        if self.fail_at_s is not None and t_s >= self.fail_at_s:
+            raise RuntimeError("a bug in the user's controller")
+        return self.u if self.shape is None else self.u.reshape(self.shape)
+
+
+def test_a_controller_that_raises_is_an_input_error_naming_it_and_the_time():
+    """Before: the user's RuntimeError escaped as is (a traceback from the CLI); now an
+    InputError naming controller.step, the class and the sample time, chained to it."""
+    import paradrogue as pd
+
+    sc = pd.load_scenario("worst-case").with_changes({"run": {"duration_s": 1.0}})
+    with pytest.raises(InputError) as exc:
+        pd.simulate(sc, controller=_Hold(fail_at_s=0.5))
+    assert exc.value.field == "controller.step" and exc.value.value == "_Hold"
+    assert "t = 0.500 s raised RuntimeError: a bug in the user's controller" in exc.value.why
+    assert isinstance(exc.value.__cause__, RuntimeError)
+
+
+def test_a_command_of_the_wrong_shape_is_refused_and_a_column_is_the_same_run():
+    """(2, 2) holds four numbers but not four strut commands: refused (before: flattened
+    and run); a (4, 1) column is the (4,) command, the same run bit for bit."""
+    import paradrogue as pd
+
+    sc = pd.load_scenario("worst-case").with_changes({"run": {"duration_s": 1.0}})
+    with pytest.raises(InputError, match=r"controller.step = \(2, 2\)"):
+        pd.simulate(sc, controller=_Hold(shape=(2, 2)))
+    flat = pd.simulate(sc, seed=1, controller=_Hold())
+    col = pd.simulate(sc, seed=1, controller=_Hold(shape=(4, 1)))
+    np.testing.assert_array_equal(flat["joint_d_m"], col["joint_d_m"])
+
+
+@pytest.mark.parametrize("period", ["0.1", True, None, float("nan"), 0.0])
+def test_a_controller_period_that_is_not_a_positive_number_is_refused(period):
+    """Before: ``period_s = "0.1"`` passed the check and failed later with a TypeError."""
+    import paradrogue as pd
+
+    ctl = _Hold()
+    ctl.period_s = period
+    with pytest.raises(InputError) as exc:
+        pd.simulate("worst-case", controller=ctl)
+    assert exc.value.field == "controller.period_s"
+
+
+def test_a_wind_source_or_an_aero_model_that_raises_is_an_input_error():
+    """Before: the user's exception escaped as is; now named ``gusts`` / ``drogue.aero``."""
+    import paradrogue as pd
+
+    class Gust:
+        def at(self, t_s):
+            raise KeyError("no such column")
+
+    class Aero:
+        def coefficients(self, u_deg, alpha_deg, beta_deg):
+            return 1.0 / 0.0
+
+    with pytest.raises(InputError) as exc:
+        pd.simulate("worst-case", gusts=Gust())
+    assert exc.value.field == "gusts" and "at(t_s) raised KeyError" in exc.value.why
+    with pytest.raises(InputError) as exc:
+        pd.simulate("open-loop", aero=Aero())
+    assert exc.value.field == "drogue.aero" and "raised ZeroDivisionError" in exc.value.why
+    assert "np.float64" not in exc.value.why   # the call shown with plain numbers
+
+
+def _cli(args):
+    import contextlib
+    import io
+
+    from paradrogue.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            main(args)
+            code = 0
+        except SystemExit as exc:
+            code = int(exc.code or 0)
+    return code, out.getvalue(), err.getvalue()
+
+
+@pytest.mark.parametrize("body, field", [
+    ("class C:\n    period_s = 0.1\n    def step(self, t, m):\n        raise ValueError('x')\n"
+     "def make():\n    return C()\n", "controller.step"),
+    ("def make():\n    raise RuntimeError('cannot build')\n", "controller.factory"),
+])
+def test_cli_a_failing_python_controller_is_one_line(tmp_path, body, field):
+    """A scenario's ``design = "python"`` factory whose controller (or the factory itself)
+    raises: exit 2 and one line naming the field, no traceback (before: a traceback)."""
+    (tmp_path / "ctl.py").write_text(body)
+    f = tmp_path / "s.toml"
+    f.write_text(f'[controller]\nenabled = true\ndesign = "python"\n'
+                 f'factory = "{tmp_path / "ctl.py"}:make"\n[run]\nduration_s = 1.0\n')
+    code, out, err = _cli(["simulate", str(f), "--json"])
+    assert code == 2 and "Traceback" not in err, err
+    assert err.strip().startswith(f"error: {field} = ") and len(err.strip().splitlines()) == 1

@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from .. import paper
-from ..errors import InputError
+from ..errors import InputError, plugin_call
 from .linear import AeroModel, KernelAero, LinearAero, empty_table
 from .struts import strut_scale
 
@@ -82,10 +82,12 @@ def tabulate(model: Any, alpha_grid_deg=ALPHA_GRID_DEG, beta_grid_deg=BETA_GRID_
     u_base = np.full(4, u0_deg)
 
     def c(u, a, b):
-        v = np.asarray(model.coefficients(u, float(a), float(b)), float).reshape(-1)
+        call = f"coefficients({[float(x) for x in u]}, {float(a)}, {float(b)})"
+        with plugin_call("drogue.aero", model, call):
+            v = np.asarray(model.coefficients(u, float(a), float(b)), float).reshape(-1)
         if v.shape != (6,) or not np.all(np.isfinite(v)):
             raise InputError("drogue.aero", type(model).__name__,
-                             f"coefficients({list(u)}, {a}, {b}) must be 6 finite numbers")
+                             f"{call} must be 6 finite numbers")
         return v
 
     base = np.array([[c(u_base, a, b) for b in bg] for a in ag])

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, check_positive
+from ..errors import InputError, check_positive, plugin_call
 
 _COLUMNS = (("t_s", "t"), ("u_mps", "u"), ("v_mps", "v"), ("w_mps", "w"))
 MAX_SAMPLES = 5_000_000  # a resampled record beyond this is refused (memory, ~120 MB)
@@ -137,10 +137,8 @@ def sample_source(source, *, duration_s: float, dt_s: float, airspeed_tas_mps: f
         raise InputError("run.dt_s", dt_s, f"the source would be sampled at {n} points "
                          f"(limit {MAX_SAMPLES})")
     t = t_begin + dt * np.arange(n)
-    try:
+    with plugin_call(field_name, source, "at(t_s)"):
         g = np.asarray(at(t), dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InputError(field_name, type(source).__name__, f"at(t_s) failed: {exc}") from exc
     if g.shape != (n, 3):
         raise InputError(field_name, g.shape, f"at(t_s) must return ({n}, 3) [m/s]")
     if not np.all(np.isfinite(g)):

@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from .. import progress
-from ..errors import DivergenceError, InputError
+from ..errors import DivergenceError, InputError, plugin_call
 from ..paper import SIM_DT_S
 from ..protocols import ControllerContext, Measurement
 from . import chain
@@ -92,8 +92,12 @@ class _Measurer:
 
 def _command(controller, t_s: float, meas: Measurement, u_min_deg: float,
              u_max_deg: float) -> np.ndarray:
+    with plugin_call("controller.step", controller, f"step at t = {t_s:.3f} s"):
+        u = controller.step(t_s, meas)
     try:
-        u = np.asarray(controller.step(t_s, meas), dtype=float).reshape(-1)
+        u = np.asarray(u, dtype=float)
+        if np.squeeze(u).shape == (4,):   # (4,), or (4, 1) / (1, 4); not (2, 2)
+            u = u.reshape(-1)
     except (TypeError, ValueError) as exc:
         raise InputError("controller.step", type(controller).__name__,
                          f"must return 4 strut commands [deg] ({exc})") from exc
@@ -196,7 +200,8 @@ def run_with_controller(plant: PackedPlant, x0: np.ndarray, duration_s: float,
         ke_max_J = kinetic_energy_limit(plant)
     reset = getattr(controller, "reset", None)
     if callable(reset):
-        reset(ctx)
+        with plugin_call("controller.reset", controller, "reset(ctx)"):
+            reset(ctx)
     # kernel arrays, allocated once and reused by every segment
     rec_k = rec if n_ctrl % rec == 0 else 1
     sensed = _SensorOutputs(sensors, n_steps, n_ctrl, dt, ref) if sensors is not None \

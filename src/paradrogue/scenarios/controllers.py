@@ -9,14 +9,16 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, plugin_call
 from ..plugins import load_callable as load_factory
 from ..protocols import ControllerContext
 
 
 def make_controller(ref: str, field: str = "controller.factory"):
     """Call the factory ``ref`` (no arguments) and check the result is a controller."""
-    obj = load_factory(ref, field)()
+    factory = load_factory(ref, field)
+    with plugin_call(field, ref, "the factory"):
+        obj = factory()
     check_controller(obj, field)
     return obj
 
@@ -27,10 +29,9 @@ def check_controller(obj: Any, field: str = "controller") -> None:
         raise InputError(field, type(obj).__name__,
                          "a controller needs a step(t_s, meas) -> u_cmd_deg method")
     p = getattr(obj, "period_s", None)
-    try:
-        ok = p is not None and math.isfinite(float(p)) and float(p) > 0.0
-    except (TypeError, ValueError):
-        ok = False
+    # a real number: not a string ("0.1" is read as a float here but not by the loop)
+    ok = isinstance(p, int | float | np.integer | np.floating) and \
+        not isinstance(p, bool | np.bool_) and math.isfinite(float(p)) and float(p) > 0.0
     if not ok:
         raise InputError(f"{field}.period_s", p, "a controller needs a period_s > 0 [s]")
 
