@@ -228,3 +228,70 @@ def test_cli_a_failing_python_controller_is_one_line(tmp_path, body, field):
     code, out, err = _cli(["simulate", str(f), "--json"])
     assert code == 2 and "Traceback" not in err, err
     assert err.strip().startswith(f"error: {field} = ") and len(err.strip().splitlines()) == 1
+
+
+# ---------------------------------------------------------------- user aero tables, gusts
+
+def _table(**changes):
+    from paradrogue.aero.models import resolve_aero
+    from paradrogue.aero.table import TableAero
+
+    t = resolve_aero("table", 2)
+    d = dict(u_grid_deg=t.u_grid_deg, alpha_grid_deg=t.alpha_grid_deg,
+             beta_grid_deg=t.beta_grid_deg, base=t.base, delta=t.delta, struts=2)
+    d.update(changes)
+    return TableAero(**d)
+
+
+def test_a_user_table_with_bad_breakpoints_or_entries_is_refused():
+    """Before: unsorted, duplicated or single breakpoints and NaN entries were accepted and
+    ran (the lookup divides by the breakpoint spacing; a NaN cell poisons the runs that
+    reach it), a reversed u grid gave wrong coefficients; now each is an InputError naming
+    the array."""
+    t = _table()
+    a = t.alpha_grid_deg.copy()
+    a[[0, 1]] = a[[1, 0]]
+    with pytest.raises(InputError, match="TableAero.alpha_grid_deg .*increase strictly"):
+        _table(alpha_grid_deg=a)
+    a = t.alpha_grid_deg.copy()
+    a[1] = a[0]
+    with pytest.raises(InputError, match="TableAero.alpha_grid_deg .*increase strictly"):
+        _table(alpha_grid_deg=a)
+    with pytest.raises(InputError, match="TableAero.u_grid_deg .*increase strictly"):
+        _table(u_grid_deg=t.u_grid_deg[::-1].copy())
+    with pytest.raises(InputError, match="at least 2 breakpoints"):
+        _table(beta_grid_deg=t.beta_grid_deg[:1], base=t.base[:, :1], delta=t.delta[..., :1, :])
+    b = t.base.copy()
+    b[3, 3, 0] = np.nan
+    with pytest.raises(InputError, match=r"TableAero.base = nan: entry \[3, 3, 0\]"):
+        _table(base=b)
+    with pytest.raises(InputError, match=r"TableAero.delta = \(4, 12, 6, 15, 5\)"):
+        _table(delta=t.delta[..., :5])
+
+
+def test_a_user_linear_model_with_bad_arrays_is_refused():
+    from paradrogue.aero.linear import LinearAero
+
+    with pytest.raises(InputError, match="LinearAero.c0 = nan"):
+        LinearAero(c0=np.full(6, np.nan))
+    with pytest.raises(InputError, match=r"LinearAero.cu = \(4, 6\): must have the shape"):
+        LinearAero(cu=np.zeros((4, 6)))
+    with pytest.raises(InputError, match="LinearAero.alpha0_deg = inf"):
+        LinearAero(alpha0_deg=float("inf"))
+    LinearAero.from_paper(3)   # the paper's model passes
+
+
+def test_a_wind_source_beyond_100_mps_is_refused_as_a_file_is():
+    """Before: a source in mm/s (here 300 "m/s" from t = 1 s) ran until the state was NaN
+    ("simulation diverged ... drogue_q0 is nan"); now the file's 100 m/s rule, naming the
+    time."""
+    import paradrogue as pd
+
+    class MilliGust:
+        def at(self, t_s):
+            g = np.zeros((np.size(t_s), 3))
+            g[np.asarray(t_s) > 1.0, 2] = 300.0
+            return g
+
+    with pytest.raises(InputError, match=r"gusts = 'MilliGust': .*300 m/s at t = 1.025 s"):
+        pd.simulate("worst-case", gusts=MilliGust())

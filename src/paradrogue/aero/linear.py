@@ -14,12 +14,13 @@ them; :class:`LinearAero` is the Python-facing wrapper.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numba as nb
 import numpy as np
 
 from .. import paper
-from ..errors import check_finite, check_range
+from ..errors import InputError, check_finite, check_range
 from ..units import DEG_RAD, FT2_M2, FT3_M3
 from .struts import check_separation_angles, strut_scale
 
@@ -94,6 +95,23 @@ class KernelAero:
     alpha0_deg: float = paper.ALPHA0_DEG
 
 
+def check_array(field: str, value: Any, shape: tuple[int | None, ...]) -> np.ndarray:
+    """``value`` as a float array of ``shape`` (None: any length) with finite entries, or
+    :class:`InputError` naming ``field``, the shape, or the first bad entry."""
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(field, type(value).__name__, "must be an array of numbers") from None
+    if a.ndim != len(shape) or any(n is not None and m != n for m, n in zip(a.shape, shape,
+                                                                            strict=True)):
+        want = "(" + ", ".join("n" if n is None else str(n) for n in shape) + ")"
+        raise InputError(field, a.shape, f"must have the shape {want}")
+    if not np.all(np.isfinite(a)):
+        k = tuple(int(i) for i in np.argwhere(~np.isfinite(a))[0])
+        raise InputError(field, float(a[k]), f"entry {list(k)} is not finite")
+    return a
+
+
 def empty_table() -> tuple[np.ndarray, ...]:
     """Placeholder table arrays for a model evaluated by Eq. 1."""
     return (np.zeros(2), np.zeros(2), np.zeros(2), np.zeros((2, 2, 6)),
@@ -131,6 +149,13 @@ class LinearAero(AeroModel):
     cbeta: np.ndarray = field(default_factory=lambda: paper.TABLE5_CBETA.copy())
     u0_deg: float = paper.U0_DEG
     alpha0_deg: float = paper.ALPHA0_DEG
+
+    def __post_init__(self) -> None:
+        # a model built in Python is checked once, here, where its arrays enter
+        for name, shape in (("c0", (6,)), ("cu", (6, 4)), ("calpha", (6,)), ("cbeta", (6,))):
+            check_array(f"LinearAero.{name}", getattr(self, name), shape)
+        check_finite("LinearAero.u0_deg", self.u0_deg)
+        check_finite("LinearAero.alpha0_deg", self.alpha0_deg)
 
     @classmethod
     def from_paper(cls, struts: int = 2) -> LinearAero:

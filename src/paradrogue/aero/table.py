@@ -30,7 +30,7 @@ import numpy as np
 from .. import paper
 from ..errors import InputError, check_finite
 from ..units import DEG_RAD
-from .linear import AeroModel, KernelAero, LinearAero
+from .linear import AeroModel, KernelAero, LinearAero, check_array
 from .struts import check_separation_angles, strut_scale
 from .windtunnel import DEFAULT_SEED, MIRROR_SIGN, WindTunnelData, generate
 
@@ -107,6 +107,24 @@ class TableAero(AeroModel):
     base: np.ndarray  # (na, nb, 6)
     delta: np.ndarray  # (4, nu, na, nb, 6), already scaled for the strut-arm count
     struts: int = 2
+
+    def __post_init__(self) -> None:
+        # a table built in Python is checked once, here: the compiled lookup assumes strictly
+        # increasing breakpoints (it divides by their spacing) and finite entries
+        grids = []
+        for name in ("u_grid_deg", "alpha_grid_deg", "beta_grid_deg"):
+            g = check_array(f"TableAero.{name}", getattr(self, name), (None,))
+            if g.size < 2:
+                raise InputError(f"TableAero.{name}", g.tolist(), "needs at least 2 "
+                                 "breakpoints")
+            if np.any(np.diff(g) <= 0.0):
+                k = int(np.flatnonzero(np.diff(g) <= 0.0)[0])
+                raise InputError(f"TableAero.{name}", g.tolist(), f"must increase strictly "
+                                 f"(entry {k + 1}: {g[k + 1]:g} after {g[k]:g})")
+            grids.append(g.size)
+        nu, na, nb_ = grids
+        check_array("TableAero.base", self.base, (na, nb_, 6))
+        check_array("TableAero.delta", self.delta, (4, nu, na, nb_, 6))
 
     @classmethod
     def from_data(cls, data: WindTunnelData, struts: int = 2, symmetrize: bool = True,

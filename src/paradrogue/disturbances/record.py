@@ -26,6 +26,7 @@ from ..errors import InputError, check_positive, plugin_call
 
 _COLUMNS = (("t_s", "t"), ("u_mps", "u"), ("v_mps", "v"), ("w_mps", "w"))
 MAX_SAMPLES = 5_000_000  # a resampled record beyond this is refused (memory, ~120 MB)
+MAX_GUST_MPS = 100.0  # a larger gust is a unit error (mm/s, ft/s x 1000), not turbulence
 
 
 @dataclass(frozen=True)
@@ -99,9 +100,9 @@ def read_gust_record(path: str | Path, *, duration_s: float, dt_s: float,
         k = int(np.flatnonzero(np.diff(t) <= 0.0)[0])
         raise InputError(field_name, str(path), f"t_s must increase (row {k + 3}: "
                          f"{t[k + 1]} after {t[k]})")
-    if np.max(np.abs(g)) > 100.0:
+    if np.max(np.abs(g)) > MAX_GUST_MPS:
         raise InputError(field_name, str(path), f"gust of {np.max(np.abs(g)):.4g} m/s: beyond "
-                         "100 m/s (a unit error? columns are m/s)")
+                         f"{MAX_GUST_MPS:g} m/s (a unit error? columns are m/s)")
     t_begin = -float(cover_aft_m) / vtas if cover_aft_m > 0.0 else 0.0
     if t[0] > t_begin + 1e-9 or t[-1] < dur - 1e-9:
         raise InputError(field_name, str(path), f"covers {t[0]:g}..{t[-1]:g} s; the run "
@@ -145,6 +146,11 @@ def sample_source(source, *, duration_s: float, dt_s: float, airspeed_tas_mps: f
         k = int(np.argwhere(~np.isfinite(g))[0, 0])
         raise InputError(field_name, type(source).__name__, f"at(t_s) is not finite at "
                          f"t = {t[k]:.3f} s")
+    if np.max(np.abs(g)) > MAX_GUST_MPS:   # the file's rule (read_gust_record)
+        k = int(np.argmax(np.max(np.abs(g), axis=1)))
+        raise InputError(field_name, type(source).__name__, f"at(t_s) gives a gust of "
+                         f"{np.max(np.abs(g[k])):.4g} m/s at t = {t[k]:.3f} s: beyond "
+                         f"{MAX_GUST_MPS:g} m/s (a unit error? at(t_s) returns m/s)")
     return RecordedGusts(t, g, vtas, type(source).__name__, dt)
 
 
