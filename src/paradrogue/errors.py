@@ -77,6 +77,30 @@ def plugin_call(field: str, obj: Any, what: str) -> Iterator[None]:
         raise InputError(field, name, f"{what} raised {type(exc).__name__}: {exc}") from exc
 
 
+_UNION_TAGS = {"float", "int", "str", "bool", "none"}
+
+
+def first_validation_error(errors: list[dict[str, Any]]) -> tuple[str, Any, str]:
+    """(field, value, why) of the first error of a pydantic ``ValidationError.errors()``:
+    the field as a file's key reads (``wind.steady_ned_mps[0]``), without the union-member
+    tags pydantic adds (``hose.axial_stiffness_N.literal['rigid']``), and the messages of
+    every member of a union joined (``Input should be 'rigid' or a valid number``)."""
+
+    def field_of(err: dict[str, Any]) -> str:
+        parts = [f"[{p}]" if isinstance(p, int) else f".{p}" for p in err["loc"]
+                 if isinstance(p, int) or (p.isidentifier() and p not in _UNION_TAGS)]
+        return "".join(parts).removeprefix(".")
+
+    first = errors[0]
+    field = field_of(first)
+    msgs = []
+    for err in errors:
+        if field_of(err) == field and err.get("input") is first.get("input"):
+            m = err["msg"].removeprefix("Value error, ")
+            msgs.append(m if not msgs else m.removeprefix("Input should be "))
+    return field, first.get("input"), " or ".join(dict.fromkeys(msgs))
+
+
 SEED_MAX = 2**63 - 1   # the largest seed every entry accepts (schema, CLI, campaigns)
 
 

@@ -295,3 +295,40 @@ def test_a_wind_source_beyond_100_mps_is_refused_as_a_file_is():
 
     with pytest.raises(InputError, match=r"gusts = 'MilliGust': .*300 m/s at t = 1.025 s"):
         pd.simulate("worst-case", gusts=MilliGust())
+
+
+# ---------------------------------------------------------------------- campaign files
+
+@pytest.mark.parametrize("raw, field", [
+    ({"vary": {"turbulence_scale": True}}, "vary.turbulence_scale.value"),
+    ({"vary": {"turbulence_scale": {"dist": "uniform", "low": True, "high": 2.0}}},
+     "vary.turbulence_scale.low"),
+    ({"vary": {"turbulence_scale": {"dist": "uniform", "low": "1", "high": 2.0}}},
+     "vary.turbulence_scale.low"),
+    ({"vary": {"turbulence_scale": {"dist": "choice", "values": [1.0, 2.0],
+                                    "weights": [float("inf"), 1.0]}}},
+     "vary.turbulence_scale.weights[0]"),
+    ({"seed": 3.0}, "seed"), ({"seed": "3"}, "seed"), ({"seed": True}, "seed"),
+    ({"summary": {"hold_tolerance_m": "0.05"}}, "summary.hold_tolerance_m"),
+])
+def test_a_campaign_value_of_the_wrong_type_is_refused(raw, field):
+    """Before: a bool was read as 1.0 (``turbulence_scale = true`` a constant factor 1),
+    ``seed = true`` as the root entropy 1, "1" as 1.0; now an InputError naming the key as
+    the file reads (``weights[0]``, not ``weights.0``)."""
+    from paradrogue.campaign.spec import parse_campaign
+
+    with pytest.raises(InputError) as exc:
+        parse_campaign({"scenario": "worst-case", **raw})
+    assert exc.value.field == field, str(exc.value)
+
+
+def test_a_union_field_names_the_field_not_the_union_member():
+    """Before: ``hose.axial_stiffness_N.literal['rigid'] = '1e6': Input should be 'rigid'``
+    (a pydantic union tag in the field, half the message)."""
+    with pytest.raises(InputError) as exc:
+        scenario_from_dict({"hose": {"axial_stiffness_N": "1e6"}})
+    assert str(exc.value) == ("hose.axial_stiffness_N = '1e6': Input should be 'rigid' or a "
+                              "valid number")
+    with pytest.raises(InputError) as exc:
+        scenario_from_dict({"run": {"substeps": 2.0}})
+    assert str(exc.value) == "run.substeps = 2.0: Input should be 'auto' or a valid integer"

@@ -31,7 +31,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 from scipy.special import ndtr, ndtri
 
-from ..errors import InputError, warn
+from ..errors import InputError, first_validation_error, warn
 from ..paper import AIRSPEED_RANGE_KIAS
 
 Value = float | int | str
@@ -114,7 +114,7 @@ PARAMETERS: dict[str, Parameter] = {p.name: p for p in (
 
 
 class _Dist(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
     def support(self) -> tuple[Value, ...] | tuple[float, float]:  # pragma: no cover
         raise NotImplementedError
@@ -216,14 +216,14 @@ Distribution = Constant | Normal | Uniform | TruncNormal | Choice
 class SummarySpec(BaseModel):
     """How the summary judges a run."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
     hold_tolerance_m: Annotated[float, Field(gt=0.0, allow_inf_nan=False)] = 0.05
 
 
 class CampaignSpec(BaseModel):
     """A validated campaign file."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
     scenario: Annotated[str, Field(min_length=1)]
     description: str = ""
     runner: Annotated[str, Field(pattern=r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")] = DEFAULT_RUNNER
@@ -234,10 +234,9 @@ class CampaignSpec(BaseModel):
 
 def _validation_to_input_error(exc: ValidationError, prefix: str, raw: Any) -> InputError:
     err = exc.errors()[0]
-    loc = [str(p) for p in err["loc"]]
-    field = ".".join([prefix, *loc] if prefix else loc) or "campaign"
+    loc, value, msg = first_validation_error(exc.errors())
+    field = (f"{prefix}.{loc}" if prefix and loc else prefix or loc) or "campaign"
     value = err.get("input", raw)
-    msg = err["msg"].removeprefix("Value error, ")
     if err["type"] == "extra_forbidden":
         msg = "unknown key"
     elif err["type"] == "missing":

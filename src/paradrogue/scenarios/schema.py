@@ -32,7 +32,7 @@ from .. import paper
 from ..aero.struts import U_MAX_DEG, U_MIN_DEG
 from ..dynamics.friction import HOSE_TORSION_NM_RAD
 from ..dynamics.limits import MAX_LINKS, check_links_step
-from ..errors import InputError
+from ..errors import InputError, first_validation_error
 from ..units import FT_M
 
 
@@ -579,17 +579,14 @@ def scenario_from_dict(data: dict[str, Any]) -> Scenario:
         sc = Scenario.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]
-        loc = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in err["loc"])
-        loc = loc.removeprefix(".")   # wind.steady_ned_mps[0], as the file's key reads
-        value = err.get("input")
+        loc, value, why = first_validation_error(exc.errors())  # wind.steady_ned_mps[0]
         cause = (err.get("ctx") or {}).get("error")
         if isinstance(cause, InputError):  # a model-level check names its own field
             raise InputError(f"{loc}.{cause.field}" if loc else cause.field, cause.value,
                              cause.why) from None
         if isinstance(value, dict):  # a model-level check: report its message only
             value = "(section)"
-        raise InputError(loc or "scenario", value,
-                         err["msg"].removeprefix("Value error, ")) from None
+        raise InputError(loc or "scenario", value, why) from None
     if sc.run.substeps != "auto":  # a fixed count: the RK4 step it leaves (dynamics.limits)
         check_links_step(sc.hose.links, sc.run.dt_s / sc.run.substeps)
     return sc
