@@ -332,3 +332,45 @@ def test_a_union_field_names_the_field_not_the_union_member():
     with pytest.raises(InputError) as exc:
         scenario_from_dict({"run": {"substeps": 2.0}})
     assert str(exc.value) == "run.substeps = 2.0: Input should be 'auto' or a valid integer"
+
+
+def test_an_interrupted_campaign_says_what_it_holds_and_resumes(tmp_path, monkeypatch):
+    """Ctrl-C during ``paradrogue campaign`` (a KeyboardInterrupt after the 3rd stored row,
+    simulated): exit 130 and a line naming how many runs the store holds and the command
+    that continues (before: only "aborted"); the resume then completes the campaign."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from campaign_standin import write_campaign
+
+    import paradrogue.campaign.runner as runner
+
+    real = runner.run_campaign
+
+    def interrupted(*args, on_row=None, **kw):
+        seen = []
+
+        def row(r):
+            seen.append(r)
+            if on_row is not None:
+                on_row(r)
+            if len(seen) == 3:
+                raise KeyboardInterrupt
+
+        return real(*args, on_row=row, **kw)
+
+    path = write_campaign(tmp_path)
+    out = tmp_path / "out"
+    monkeypatch.setattr(runner, "run_campaign", interrupted)
+    args = ["campaign", str(path), "--runs", "8", "--workers", "1", "--batch-size", "1",
+            "--out", str(out), "--no-progress"]
+    code, _, err = _cli(args)
+    assert code == 130 and "Traceback" not in err, err
+    line = next(ln for ln in err.splitlines() if ln.startswith("interrupted: "))
+    held = int(line.split()[1])
+    assert 1 <= held < 8 and f"of 8 runs stored in {out}" in line and "--resume" in line
+    monkeypatch.setattr(runner, "run_campaign", real)
+    code, text, err = _cli(args + ["--resume"])
+    assert code == 0, err
+    assert f"ran {8 - held} runs" in text and f"{held} already stored" in text

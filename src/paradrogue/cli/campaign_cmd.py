@@ -201,10 +201,19 @@ def run_cmd(file: str, n_runs: int, out_dir: str, workers: int | None, scheduler
         state["failed"] += row["status"] != "ok"
         progress.update(state["task"], advance=1, failed=state["failed"])
 
-    with executor, progress:
-        outcome = run_campaign(prepared, out, n_runs, executor, resume=resume,
-                               seed_given=seed is not None, batch_size=batch_size,
-                               on_start=on_start, on_row=on_row)
+    try:
+        with executor, progress:
+            outcome = run_campaign(prepared, out, n_runs, executor, resume=resume,
+                                   seed_given=seed is not None, batch_size=batch_size,
+                                   on_start=on_start, on_row=on_row)
+    except KeyboardInterrupt:   # Ctrl-C: say what the store holds and how to go on
+        from ..campaign.store import RunStore
+
+        held = len(RunStore(out).completed_ids()) if RunStore(out).exists() else 0
+        click.echo(f"interrupted: {held} of {n_runs} runs stored in {out}; `paradrogue "
+                   f"campaign {file} --runs {n_runs} --out {out} --resume` runs the rest",
+                   err=True)
+        raise
     summary = write_summary(out, prepared.spec.summary.hold_tolerance_m)
     summary["new_runs"] = outcome.n_new
     summary["root_entropy"] = str(outcome.root)
