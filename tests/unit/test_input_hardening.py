@@ -374,3 +374,22 @@ def test_an_interrupted_campaign_says_what_it_holds_and_resumes(tmp_path, monkey
     code, text, err = _cli(args + ["--resume"])
     assert code == 0, err
     assert f"ran {8 - held} runs" in text and f"{held} already stored" in text
+
+
+def test_weights_without_a_stabilising_lqr_name_the_scenario_key():
+    """Before: ``Q = 'weights': Riccati equation has no stabilising solution`` (the LQR's
+    argument name and a placeholder value); now the scenario key and its value."""
+    import paradrogue as pd
+
+    sc = pd.load_scenario("worst-case")
+    with pytest.raises(InputError) as exc:
+        pd.simulate(sc.with_changes({"controller": {"design": "lqr-custom",
+                                                    "q_diag": [1e300] * 8,
+                                                    "r_diag": [1e-300] * 4}}))
+    assert exc.value.field == "controller.q_diag" and exc.value.value == [1e300] * 8
+    assert "r_diag = [1e-300" in exc.value.why and "Riccati" in exc.value.why
+    with pytest.raises(InputError) as exc:
+        pd.simulate(sc.with_changes({
+            "actuators": {"dynamics": "lag-rate-limit", "rate_limit_deg_s": 25.0},
+            "controller": {"design": "lqr-paper-lag", "q_actuator": 1e300}}))
+    assert exc.value.field == "controller.q_actuator" and exc.value.value == 1e300

@@ -277,11 +277,20 @@ def regulator_for(sc: Scenario, design_actuator: ActuatorModel):
             design_actuator.rate_max_deg_s,
             True if c.integral_action is None else bool(c.integral_action), c.period_s,
             sc.turbulence.apply_to == "hose-and-drogue", *_design_gusts(sc))
-    return _regulator(c.design, c.method, sc.flight.airspeed_kias, sc.flight.altitude_m,
-                      sc.drogue.struts, design_actuator.tau_s, design_actuator.rate_max_deg_s,
-                      None if c.q_diag is None else tuple(c.q_diag),
-                      None if c.r_diag is None else tuple(c.r_diag), c.lag, c.q_actuator,
-                      c.period_s, sc.drogue.aero)
+    try:
+        return _regulator(c.design, c.method, sc.flight.airspeed_kias, sc.flight.altitude_m,
+                          sc.drogue.struts, design_actuator.tau_s,
+                          design_actuator.rate_max_deg_s,
+                          None if c.q_diag is None else tuple(c.q_diag),
+                          None if c.r_diag is None else tuple(c.r_diag), c.lag, c.q_actuator,
+                          c.period_s, sc.drogue.aero)
+    except InputError as exc:   # the LQR names its argument "Q": name the scenario's key
+        if exc.field != "Q" or not (c.q_diag is not None or c.q_actuator):
+            raise
+        if c.q_diag is not None:
+            raise InputError("controller.q_diag", list(c.q_diag),
+                             f"with r_diag = {list(c.r_diag)}: {exc.why}") from exc
+        raise InputError("controller.q_actuator", c.q_actuator, exc.why) from exc
 
 
 def gust_series_for(sc: Scenario, seed: int, scale: float = 1.0, intensity: str | None = None):
