@@ -5,6 +5,7 @@ store, the plots and the CLI all write through here."""
 from __future__ import annotations
 
 import json
+import math
 import os
 import shutil
 import tempfile
@@ -19,7 +20,8 @@ from .errors import InputError
 
 
 def to_jsonable(obj: Any) -> Any:
-    """Numpy arrays and scalars to plain Python for ``json.dumps``; NaN -> None."""
+    """Numpy arrays and scalars to plain Python for ``json.dumps``; NaN and +/-inf -> None
+    (strict JSON has no token for them: ``json.loads`` of another tool would fail)."""
     if isinstance(obj, dict):
         return {str(k): to_jsonable(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
@@ -28,7 +30,7 @@ def to_jsonable(obj: Any) -> Any:
         return to_jsonable(obj.tolist())
     if isinstance(obj, np.generic):
         return to_jsonable(obj.item())
-    if isinstance(obj, float) and obj != obj:
+    if isinstance(obj, float) and not math.isfinite(obj):
         return None
     return obj
 
@@ -118,7 +120,7 @@ def staged_dir(path: str | os.PathLike[str], field: str = "out") -> Iterator[Pat
 def write_json(path: str | os.PathLike[str], payload: Any, indent: int = 2) -> Path:
     """Write ``payload`` (numpy values converted) as JSON, atomically."""
     with atomic_path(path) as tmp:
-        tmp.write_text(json.dumps(to_jsonable(payload), indent=indent))
+        tmp.write_text(json.dumps(to_jsonable(payload), indent=indent, allow_nan=False))
     return Path(path)
 
 

@@ -393,3 +393,31 @@ def test_weights_without_a_stabilising_lqr_name_the_scenario_key():
             "actuators": {"dynamics": "lag-rate-limit", "rate_limit_deg_s": 25.0},
             "controller": {"design": "lqr-paper-lag", "q_actuator": 1e300}}))
     assert exc.value.field == "controller.q_actuator" and exc.value.value == 1e300
+
+
+# ------------------------------------------------------------------------- JSON output
+
+def test_json_output_has_no_nan_or_infinity_tokens(tmp_path):
+    """Before: ``to_jsonable`` turned NaN into null but left +/-inf, which ``json.dumps``
+    writes as ``Infinity`` (not JSON: a strict parser refuses it); a user's run function
+    returning NaN metrics put ``NaN`` into a campaign's summary.json statistics."""
+    import json
+
+    from paradrogue.campaign.summary import summarize
+    from paradrogue.io import to_jsonable, write_json
+
+    def strict(text):
+        def refuse(token):
+            raise ValueError(f"non-JSON token {token}")
+        return json.loads(text, parse_constant=refuse)
+
+    payload = {"a": float("inf"), "b": [np.float64("-inf"), np.nan, 1.5], "c": np.array([2.0])}
+    assert strict(json.dumps(to_jsonable(payload))) == {"a": None, "b": [None, None, 1.5],
+                                                        "c": [2.0]}
+    write_json(tmp_path / "x.json", payload)
+    assert strict((tmp_path / "x.json").read_text())["a"] is None
+    rows = [{"run_id": i, "status": "ok", "metric_max_error_m": v}
+            for i, v in enumerate([0.1, float("nan"), 0.3, float("inf")])]
+    d = summarize(rows)["metrics"]["max_error_m"]
+    assert d["n"] == 2 and d["n_null"] == 2 and d["max"] == 0.3
+    strict(json.dumps(summarize(rows)))

@@ -40,8 +40,10 @@ def wilson_interval(k: int, n: int, z: float = 1.959963984540054) -> tuple[float
 
 
 def describe(values: Sequence[float | None]) -> dict[str, Any]:
-    """Count, nulls and quantiles of a metric over runs."""
+    """Count, nulls and quantiles of a metric over runs (a NaN or infinite value, which a
+    user's run function may return, counts as a null: no statistic of it is finite)."""
     x = np.array([v for v in values if v is not None], dtype=float)
+    x = x[np.isfinite(x)]
     out: dict[str, Any] = {"n": int(x.size), "n_null": len(values) - int(x.size)}
     if x.size:
         q = np.quantile(x, [0.0, 0.05, 0.5, 0.95, 1.0])

@@ -10,7 +10,7 @@ from typing import Any
 import click
 
 from ..errors import InputError, check_finite, check_positive, warn
-from .common import atomic_path, check_output, echo_json, progress_wanted
+from .common import atomic_path, check_output, echo_json, progress_wanted, to_jsonable
 
 EXIT_ALL_FAILED = 3  # a campaign none of whose stored runs succeeded
 
@@ -74,7 +74,8 @@ def write_summary(out_dir: Path, hold_tolerance_m: float) -> dict[str, Any]:
     rows = RunStore(out_dir).read_rows()
     summary = summarize(rows, hold_tolerance_m)
     with atomic_path(out_dir / "summary.json") as tmp:
-        tmp.write_text(json.dumps(summary, indent=2), encoding="utf-8")
+        tmp.write_text(json.dumps(to_jsonable(summary), indent=2, allow_nan=False),
+                       encoding="utf-8")
     save_figure(_summary_figure(rows, summary), out_dir / "summary.png", dpi=110)
     return summary
 

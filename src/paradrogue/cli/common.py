@@ -32,7 +32,7 @@ def comma_list(field: str, text: str, cast: Callable[[str], Any] = float,
 
 def echo_json(payload: dict[str, Any]) -> None:
     """Print ``payload`` as indented JSON on stdout."""
-    click.echo(json.dumps(to_jsonable(payload), indent=2))
+    click.echo(json.dumps(to_jsonable(payload), indent=2, allow_nan=False))
 
 
 # Options shared by several commands (one definition, one help text).
