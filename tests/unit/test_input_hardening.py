@@ -421,3 +421,27 @@ def test_json_output_has_no_nan_or_infinity_tokens(tmp_path):
     d = summarize(rows)["metrics"]["max_error_m"]
     assert d["n"] == 2 and d["n_null"] == 2 and d["max"] == 0.3
     strict(json.dumps(summarize(rows)))
+
+
+def test_report_refuses_an_out_directory_holding_other_files_before_any_study(tmp_path,
+                                                                               monkeypatch):
+    """Before: ``paradrogue report --out DIR`` ran every study, then ``shutil.rmtree(DIR)``
+    to replace it: ``--out .`` or ``--out ~`` deleted everything there. Now a directory
+    holding anything but a previous report's files is refused up front (exit 2, one line,
+    nothing run, nothing deleted); a previous report's directory is still replaced."""
+    import paradrogue.report.build as build
+
+    def no_studies(**kw):
+        raise AssertionError("the studies must not run")
+
+    monkeypatch.setattr(build, "build_report", no_studies)
+    (tmp_path / "thesis.tex").write_text("precious")
+    code, _, err = _cli(["report", "--out", str(tmp_path), "--quick"])
+    assert code == 2 and err.startswith(f"error: out = '{tmp_path}': exists and holds files "
+                                        "that are not a report's (thesis.tex)"), err
+    assert (tmp_path / "thesis.tex").read_text() == "precious"
+    old = tmp_path / "old-report"
+    (old / "figures").mkdir(parents=True)
+    (old / "report.html").write_text("old")
+    with pytest.raises(AssertionError, match="must not run"):   # accepted: the studies start
+        _cli(["report", "--out", str(old), "--quick"])

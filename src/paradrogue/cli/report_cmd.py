@@ -9,6 +9,8 @@ from pathlib import Path
 
 import click
 
+REPORT_FILES = frozenset({"report.html", "results.json", "figures"})  # what --out receives
+
 
 @click.command("report")
 @click.option("--out", "out_dir", default="report", show_default=True,
@@ -27,6 +29,16 @@ def report(out_dir: str, quick: bool, show_progress: bool | None) -> None:
     from .common import progress_wanted
 
     out = Path(out_dir)
+    # the report replaces --out as a whole (no stale figures): refuse, before any study
+    # runs, a directory that holds anything but a previous report's files (--out . or ~
+    # would otherwise be deleted, with everything in it, after the studies)
+    if out.is_dir():
+        other = sorted(p.name for p in out.iterdir() if p.name not in REPORT_FILES)
+        if other:
+            shown = ", ".join(other[:3]) + (", ..." if len(other) > 3 else "")
+            raise InputError("out", out_dir, f"exists and holds files that are not a "
+                             f"report's ({shown}); the report replaces --out: give a new or "
+                             "empty directory, or a previous report's")
     # fail before the studies run, not after: the parent must exist or be creatable, writable
     try:
         out.resolve().parent.mkdir(parents=True, exist_ok=True)
