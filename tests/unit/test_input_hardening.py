@@ -445,3 +445,13 @@ def test_report_refuses_an_out_directory_holding_other_files_before_any_study(tm
     (old / "report.html").write_text("old")
     with pytest.raises(AssertionError, match="must not run"):   # accepted: the studies start
         _cli(["report", "--out", str(old), "--quick"])
+
+
+def test_fmu_out_through_a_file_is_refused_up_front_naming_out(tmp_path):
+    """Before: ``output file = 'AFILE/x.fmu': cannot write there (File exists)`` after the
+    scenario was resolved (the atomic write's own field name and errno); now ``--out``'s
+    check before any work, as every other command's."""
+    (tmp_path / "afile").write_text("x")
+    code, _, err = _cli(["fmu", "open-loop", "--out", str(tmp_path / "afile" / "x.fmu")])
+    assert code == 2 and err.startswith("error: out = ") and "is a file, not a directory" in err
+    assert (tmp_path / "afile").read_text() == "x"

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from .common import echo_json
+from .common import check_output, echo_json
 
 
 @click.command("fmu")
@@ -25,6 +25,7 @@ def fmu(scenario: str, out_path: Path, seed: int | None, as_json: bool) -> None:
     from ..fmu import INPUTS, OUTPUTS, build_fmu
     from ..scenarios.run import resolve_scenario
 
+    check_output("out", out_path)   # before any work: a path through a file, read-only
     sc = resolve_scenario(scenario)
     path = build_fmu(sc, out_path, seed)
     info = {"fmu": str(path), "scenario": sc.name, "fmi": "2.0 co-simulation",
