@@ -248,10 +248,14 @@ def trim(scenario: Scenario | str | Path, u_deg=None):
     """
     import numpy as np
 
+    from .errors import InputError
     from .scenarios.build import _static
 
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
-    u = np.asarray(sc.actuators.angles_deg() if u_deg is None else u_deg, float)
+    try:
+        u = np.asarray(sc.actuators.angles_deg() if u_deg is None else u_deg, float)
+    except (TypeError, ValueError):
+        raise InputError("u_deg", u_deg, "must be 4 separation angles [deg]") from None
     return _static(sc, u)
 
 
@@ -280,9 +284,13 @@ def envelope(scenario: Scenario | str | Path, struts: int | None = None, setting
         ``studies.envelope``'s result: ``points`` with ``east_m``, ``down_m``, ...
     """
     from .dynamics.hose_aero import HoseAeroCoefficients
+    from .errors import InputError
     from .studies.envelope import envelope as _envelope
 
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    if struts is not None and (isinstance(struts, bool) or struts not in (1, 2, 3)
+                               or not float(struts).is_integer()):
+        raise InputError("struts", struts, "strut arms per quadrant must be 1, 2 or 3")
     return _envelope(settings, struts=sc.drogue.struts if struts is None else int(struts),
                      aero=sc.drogue.aero, airspeed_kias=sc.flight.airspeed_kias,
                      altitude_m=sc.flight.altitude_m, n_links=sc.hose.links,

@@ -455,3 +455,32 @@ def test_fmu_out_through_a_file_is_refused_up_front_naming_out(tmp_path):
     code, _, err = _cli(["fmu", "open-loop", "--out", str(tmp_path / "afile" / "x.fmu")])
     assert code == 2 and err.startswith("error: out = ") and "is a file, not a directory" in err
     assert (tmp_path / "afile").read_text() == "x"
+
+
+# ------------------------------------------------------------------- public API arguments
+
+def test_public_api_arguments_of_the_wrong_kind_are_input_errors(tmp_path):
+    """Before: ``pd.simulate(3)`` / ``pd.load_scenario(None)`` raised pathlib's TypeError,
+    ``pd.trim(sc, u_deg="abc")`` numpy's ValueError, ``pd.envelope(sc, struts=2.5)`` ran 2
+    struts, a malformed ``settings`` entry an unpacking ValueError, ``pd.campaign(...,
+    runs=2.5)`` ran 2 runs and ``out=`` a file raised NotADirectoryError."""
+    import paradrogue as pd
+
+    for call, field in [(lambda: pd.simulate(3), "scenario"),
+                        (lambda: pd.load_scenario(None), "scenario"),
+                        (lambda: pd.trim("open-loop", u_deg="abc"), "u_deg"),
+                        (lambda: pd.envelope("open-loop", struts=2.5), "struts"),
+                        (lambda: pd.envelope("open-loop", settings=[[30.0] * 4]),
+                         "settings[0]"),
+                        (lambda: pd.campaign("capture", runs=2.5, out=tmp_path / "c"), "runs"),
+                        (lambda: pd.campaign("capture", runs=True, out=tmp_path / "c"),
+                         "runs"),
+                        (lambda: pd.campaign("capture", runs=1, out=tmp_path / "c",
+                                             seed=1.5), "seed")]:
+        with pytest.raises(InputError) as exc:
+            call()
+        assert exc.value.field == field, str(exc.value)
+    (tmp_path / "afile").write_text("x")
+    with pytest.raises(InputError, match="out = .*afile'"):
+        pd.campaign("capture", runs=1, out=tmp_path / "afile")
+    assert not (tmp_path / "c").exists()

@@ -11,6 +11,8 @@ import types
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..errors import InputError
 from .executors import DaskExecutor, LocalPoolExecutor, RunTask
 from .runner import prepare, prepare_file, replay_run, run_campaign
@@ -51,8 +53,17 @@ def run_file(spec: str | Path, runs: int, out: str | Path, workers: int | None =
         `summarize`'s summary: P(hold) with the Wilson interval, metric quantiles,
         failures.
     """
+    from ..io import check_output
     from .runner import stored_rows
 
+    # checked before any work, as the CLI does: not truncated (runs=2.5 ran 2 runs), and an
+    # --out through a file named, not a NotADirectoryError
+    if isinstance(runs, bool) or not isinstance(runs, int | np.integer) or runs < 1:
+        raise InputError("runs", runs, "must be an integer >= 1")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer)
+                             or seed < 0):
+        raise InputError("seed", seed, "must be an integer >= 0 (the root entropy)")
+    check_output("out", out, is_dir=True)
     prepared = prepare_file(spec, seed)
     if scheduler is not None or dask_local is not None:
         if workers is not None:

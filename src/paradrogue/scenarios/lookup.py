@@ -16,6 +16,9 @@ def builtin_names() -> list[str]:
 
 def resolve_scenario(ref: str | Path) -> Scenario:
     """A builtin scenario name (``worst-case``) or a path to a TOML file."""
+    if not isinstance(ref, str | Path) or str(ref) == "":
+        raise InputError("scenario", ref if isinstance(ref, str) else type(ref).__name__,
+                         "must be a builtin scenario name, a TOML file path or a Scenario")
     p = Path(ref)
     if p.suffix == ".toml" or p.exists():
         if p.is_dir():

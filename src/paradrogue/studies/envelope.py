@@ -173,7 +173,13 @@ def envelope(
     if not todo:
         raise InputError("settings", [], "no actuator settings to sweep")
     labels, holes_all = [], []
-    for label, holes in todo:
+    for k, item in enumerate(todo):
+        try:
+            label, holes = item
+            holes = list(holes)
+        except (TypeError, ValueError):
+            raise InputError(f"settings[{k}]", item, "must be a (label, 4 holes) pair") \
+                from None
         if len(holes) != 4:
             raise InputError(f"{label}.holes", holes, "needs 4 holes, one per actuator")
         hs = tuple(float(check_hole(h, f"{label}.u{i + 1}_hole")) for i, h in
