@@ -484,3 +484,28 @@ def test_public_api_arguments_of_the_wrong_kind_are_input_errors(tmp_path):
     with pytest.raises(InputError, match="out = .*afile'"):
         pd.campaign("capture", runs=1, out=tmp_path / "afile")
     assert not (tmp_path / "c").exists()
+
+
+def test_a_scenario_or_campaign_file_that_is_not_utf8_is_one_line(tmp_path):
+    """Before: a binary or Latin-1 file given as a scenario or campaign raised
+    UnicodeDecodeError: a traceback from ``paradrogue simulate`` and ``campaign``."""
+    (tmp_path / "bin.toml").write_bytes(b"\xff\xfe\x00\x01name = 'x'")
+    (tmp_path / "camp.toml").write_bytes(b"\xff\xfe\x00\x01")
+    (tmp_path / "c2.toml").write_text('scenario = "bin.toml"\n')
+    for args, start in [(["simulate", str(tmp_path / "bin.toml")], "error: scenario file = "),
+                        (["campaign", str(tmp_path / "camp.toml"), "--runs", "1", "--out",
+                          str(tmp_path / "o1")], "error: campaign file = "),
+                        (["campaign", str(tmp_path / "c2.toml"), "--runs", "1", "--out",
+                          str(tmp_path / "o2")], "error: scenario = 'bin.toml'")]:
+        code, _, err = _cli(args)
+        assert code == 2 and err.startswith(start) and "UTF-8" in err, err
+        assert len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "o1").exists() and not (tmp_path / "o2").exists()
+
+
+def test_a_campaign_manifest_that_is_not_an_object_is_named(tmp_path):
+    from paradrogue.campaign.store import RunStore
+
+    (tmp_path / "campaign.json").write_text("[1, 2]")
+    with pytest.raises(InputError, match="campaign.json = .*not a campaign manifest"):
+        RunStore(tmp_path).read_manifest()

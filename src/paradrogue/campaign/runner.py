@@ -56,6 +56,12 @@ def resolve_scenario(ref: str, base_dir: Path | None = None) -> tuple[str, dict[
                 data = tomllib.loads(c.read_text(encoding="utf-8"))
             except tomllib.TOMLDecodeError as exc:
                 raise InputError("scenario", ref, f"{c} is not valid TOML: {exc}") from None
+            except UnicodeDecodeError as exc:
+                raise InputError("scenario", ref, f"{c} is not a TOML (UTF-8 text) file: "
+                                 f"byte {exc.start} is not UTF-8") from None
+            except OSError as exc:
+                raise InputError("scenario", ref, f"cannot read {c}: {exc.strerror}") \
+                    from None
             source = f"builtin:{ref}" if c.parent == BUILTIN_DIR else str(c.resolve())
             return source, data
     names = builtin_scenarios()

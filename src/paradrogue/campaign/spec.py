@@ -317,6 +317,11 @@ def load_campaign(path: str | Path) -> CampaignSpec:
         raw = tomllib.loads(p.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise InputError("campaign file", str(path), f"not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise InputError("campaign file", str(path), f"not a TOML (UTF-8 text) file: byte "
+                         f"{exc.start} is not UTF-8") from None
+    except OSError as exc:
+        raise InputError("campaign file", str(path), f"cannot read: {exc.strerror}") from None
     return parse_campaign(raw)
 
 

@@ -95,9 +95,12 @@ class RunStore:
                              f"holds no campaign ({MANIFEST} missing)")
         try:
             data = json.loads(self.manifest_path.read_text(encoding="utf-8"))
-        except json.JSONDecodeError as exc:
+        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
             raise InputError(MANIFEST, str(self.manifest_path), f"not valid JSON: {exc}") \
                 from None
+        if not isinstance(data, dict):
+            raise InputError(MANIFEST, str(self.manifest_path), "not a campaign manifest (a "
+                             "JSON object)")
         if data.get("format_version") != FORMAT_VERSION:
             raise InputError(f"{MANIFEST}.format_version", data.get("format_version"),
                              f"this paradrogue reads version {FORMAT_VERSION}")

@@ -596,9 +596,12 @@ def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a TOML scenario file."""
     p = Path(path)
     try:
-        text = p.read_text()
+        text = p.read_text(encoding="utf-8")   # TOML is UTF-8
     except OSError as exc:
         raise InputError("scenario file", str(p), f"cannot read: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise InputError("scenario file", str(p), f"not a TOML (UTF-8 text) file: byte "
+                         f"{exc.start} is not UTF-8") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
