@@ -2,8 +2,9 @@
 
 Every key carries its unit in its name (``duration_s``, ``offset_down_m``, ``altitude_ft``);
 a key given without its unit (``duration = 20``) is an error that names the unit-suffixed
-key. Unknown sections or keys and out-of-range values are errors naming the field and the
-value (:class:`paradrogue.errors.InputError`).
+key. Unknown sections or keys, out-of-range values and values of the wrong type (``true``
+for a number, ``"20"`` for 20.0, ``3.0`` for an integer: strict validation) are errors
+naming the field and the value (:class:`paradrogue.errors.InputError`).
 
 Sections: ``[flight]``, ``[hose]``, ``[drogue]``, ``[joint]``, ``[initial]``, ``[actuators]``
 (fixed settings, and the actuator dynamics and faults), ``[wind]``, ``[turbulence]``,
