@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 
@@ -57,6 +59,61 @@ def check_positive(field: str, value: float, unit: str = "") -> float:
     if x <= 0.0:
         raise InputError(field, value, f"must be > 0{(' ' + unit) if unit else ''}")
     return x
+
+
+@contextmanager
+def plugin_call(field: str, obj: Any, what: str) -> Iterator[None]:
+    """Run a call into a user's plug-in (a controller's ``step``, a wind source's ``at``, an
+    aero model's ``coefficients``, a factory): an exception it raises, other than a
+    paradrogue error, becomes an `InputError` naming ``field``, the object's class and
+    ``what`` was called, chained to the original (``from``) so Python still shows the
+    user's traceback, and the CLI prints one line."""
+    try:
+        yield
+    except ParadrogueError:
+        raise
+    except Exception as exc:
+        name = obj if isinstance(obj, str) else type(obj).__name__
+        raise InputError(field, name, f"{what} raised {type(exc).__name__}: {exc}") from exc
+
+
+_UNION_TAGS = {"float", "int", "str", "bool", "none"}
+
+
+def first_validation_error(errors: list[dict[str, Any]]) -> tuple[str, Any, str]:
+    """(field, value, why) of the first error of a pydantic ``ValidationError.errors()``:
+    the field as a file's key reads (``wind.steady_ned_mps[0]``), without the union-member
+    tags pydantic adds (``hose.axial_stiffness_N.literal['rigid']``), and the messages of
+    every member of a union joined (``Input should be 'rigid' or a valid number``)."""
+
+    def field_of(err: dict[str, Any]) -> str:
+        parts = [f"[{p}]" if isinstance(p, int) else f".{p}" for p in err["loc"]
+                 if isinstance(p, int) or (p.isidentifier() and p not in _UNION_TAGS)]
+        return "".join(parts).removeprefix(".")
+
+    first = errors[0]
+    field = field_of(first)
+    msgs = []
+    for err in errors:
+        if field_of(err) == field and err.get("input") is first.get("input"):
+            m = err["msg"].removeprefix("Value error, ")
+            msgs.append(m if not msgs else m.removeprefix("Input should be "))
+    return field, first.get("input"), " or ".join(dict.fromkeys(msgs))
+
+
+SEED_MAX = 2**63 - 1   # the largest seed every entry accepts (schema, CLI, campaigns)
+
+
+def check_seed(field: str, value: Any) -> int:
+    """Return ``value`` as an int if it is an integer (Python or numpy, not a bool) in
+    ``0..SEED_MAX``; else raise `InputError` (a float or a string is not truncated)."""
+    import numpy as np
+
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer):
+        raise InputError(field, value, "must be an integer >= 0")
+    if not 0 <= int(value) <= SEED_MAX:
+        raise InputError(field, value, f"must be within 0..2**63 - 1 = {SEED_MAX}")
+    return int(value)
 
 
 class ParadrogueWarning(UserWarning):

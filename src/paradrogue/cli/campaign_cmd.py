@@ -10,7 +10,7 @@ from typing import Any
 import click
 
 from ..errors import InputError, check_finite, check_positive, warn
-from .common import atomic_path, check_output, echo_json, progress_wanted
+from .common import atomic_path, check_output, echo_json, progress_wanted, to_jsonable
 
 EXIT_ALL_FAILED = 3  # a campaign none of whose stored runs succeeded
 
@@ -74,7 +74,8 @@ def write_summary(out_dir: Path, hold_tolerance_m: float) -> dict[str, Any]:
     rows = RunStore(out_dir).read_rows()
     summary = summarize(rows, hold_tolerance_m)
     with atomic_path(out_dir / "summary.json") as tmp:
-        tmp.write_text(json.dumps(summary, indent=2), encoding="utf-8")
+        tmp.write_text(json.dumps(to_jsonable(summary), indent=2, allow_nan=False),
+                       encoding="utf-8")
     save_figure(_summary_figure(rows, summary), out_dir / "summary.png", dpi=110)
     return summary
 
@@ -201,10 +202,19 @@ def run_cmd(file: str, n_runs: int, out_dir: str, workers: int | None, scheduler
         state["failed"] += row["status"] != "ok"
         progress.update(state["task"], advance=1, failed=state["failed"])
 
-    with executor, progress:
-        outcome = run_campaign(prepared, out, n_runs, executor, resume=resume,
-                               seed_given=seed is not None, batch_size=batch_size,
-                               on_start=on_start, on_row=on_row)
+    try:
+        with executor, progress:
+            outcome = run_campaign(prepared, out, n_runs, executor, resume=resume,
+                                   seed_given=seed is not None, batch_size=batch_size,
+                                   on_start=on_start, on_row=on_row)
+    except KeyboardInterrupt:   # Ctrl-C: say what the store holds and how to go on
+        from ..campaign.store import RunStore
+
+        held = len(RunStore(out).completed_ids()) if RunStore(out).exists() else 0
+        click.echo(f"interrupted: {held} of {n_runs} runs stored in {out}; `paradrogue "
+                   f"campaign {file} --runs {n_runs} --out {out} --resume` runs the rest",
+                   err=True)
+        raise
     summary = write_summary(out, prepared.spec.summary.hold_tolerance_m)
     summary["new_runs"] = outcome.n_new
     summary["root_entropy"] = str(outcome.root)

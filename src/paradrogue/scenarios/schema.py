@@ -2,8 +2,9 @@
 
 Every key carries its unit in its name (``duration_s``, ``offset_down_m``, ``altitude_ft``);
 a key given without its unit (``duration = 20``) is an error that names the unit-suffixed
-key. Unknown sections or keys and out-of-range values are errors naming the field and the
-value (:class:`paradrogue.errors.InputError`).
+key. Unknown sections or keys, out-of-range values and values of the wrong type (``true``
+for a number, ``"20"`` for 20.0, ``3.0`` for an integer: strict validation) are errors
+naming the field and the value (:class:`paradrogue.errors.InputError`).
 
 Sections: ``[flight]``, ``[hose]``, ``[drogue]``, ``[joint]``, ``[initial]``, ``[actuators]``
 (fixed settings, and the actuator dynamics and faults), ``[wind]``, ``[turbulence]``,
@@ -18,6 +19,7 @@ import tomllib
 from pathlib import Path
 from typing import Any, Literal
 
+import numpy as np
 from pydantic import (
     BaseModel,
     ConfigDict,
@@ -31,14 +33,16 @@ from .. import paper
 from ..aero.struts import U_MAX_DEG, U_MIN_DEG
 from ..dynamics.friction import HOSE_TORSION_NM_RAD
 from ..dynamics.limits import MAX_LINKS, check_links_step
-from ..errors import InputError
+from ..errors import InputError, first_validation_error
 from ..units import FT_M
 
 
 class _Section(BaseModel):
     # allow_inf_nan=False: a NaN or infinite number is refused as such ("Input should be a
-    # finite number"), not by a range check it slips through or misreports
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    # finite number"), not by a range check it slips through or misreports; strict: no
+    # coercion of a wrong type (true as 1.0, "20" as 20.0, 2.0 as the integer 2, 1 as true);
+    # numpy scalars and tuples are made plain first (scenario_from_dict)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False, strict=True)
 
 
 class Flight(_Section):
@@ -80,7 +84,8 @@ class Hose(_Section):
     @model_validator(mode="after")
     def _damping_needs_elastic(self) -> Hose:
         if self.axial_damping_Ns > 0.0 and self.axial_stiffness_N == "rigid":
-            raise ValueError("axial_damping_Ns needs an elastic hose (axial_stiffness_N)")
+            raise InputError("axial_damping_Ns", self.axial_damping_Ns,
+                             "needs an elastic hose (axial_stiffness_N)")
         return self
 
     @property
@@ -101,6 +106,14 @@ class Drogue(_Section):
     # as the paper's Eq. 21 does (docs/dynamics.md, "Relative-wind point")
     relative_wind_point: Literal["joint", "cg"] = "joint"
 
+
+    @field_validator("struts", mode="before")
+    @classmethod
+    def _struts_int(cls, v: Any) -> Any:
+        # a Literal compares by equality: refuse true and 2.0 as the integers 1 and 2
+        if type(v) is not int:
+            raise ValueError("Input should be 1, 2 or 3 (an integer)")
+        return v
 
     @field_validator("aero")
     @classmethod
@@ -131,8 +144,8 @@ class Joint(_Section):
     @model_validator(mode="after")
     def _kinetic_below_static(self) -> Joint:
         if self.mu_kinetic > self.mu_static:
-            raise ValueError(f"mu_kinetic = {self.mu_kinetic} must not exceed mu_static = "
-                             f"{self.mu_static}")
+            raise InputError("mu_kinetic", self.mu_kinetic,
+                             f"must not exceed mu_static = {self.mu_static}")
         return self
 
 
@@ -171,29 +184,36 @@ class Actuators(_Section):
     @model_validator(mode="after")
     def _one_of(self) -> Actuators:
         if self.holes is not None and self.separation_deg is not None:
-            raise ValueError("give either holes or separation_deg, not both")
+            raise InputError("separation_deg", self.separation_deg,
+                             "give either holes or separation_deg, not both")
         if self.dynamics == "ideal":
             if self.rate_limit_deg_s is not None or self.bandwidth_hz is not None:
-                raise ValueError("rate_limit_deg_s / bandwidth_hz need dynamics = "
-                                 "'lag-rate-limit' (the ideal actuator has neither)")
+                name = "rate_limit_deg_s" if self.rate_limit_deg_s is not None \
+                    else "bandwidth_hz"
+                raise InputError(name, getattr(self, name), "rate_limit_deg_s / bandwidth_hz "
+                                 "need dynamics = 'lag-rate-limit' (the ideal actuator has "
+                                 "neither)")
         else:
             if self.rate_limit_deg_s is None:
-                raise ValueError("dynamics = 'lag-rate-limit' needs rate_limit_deg_s")
+                raise InputError("dynamics", self.dynamics, "'lag-rate-limit' needs "
+                                 "rate_limit_deg_s")
             if not self.rate_limit_deg_s > 0.0 or self.rate_limit_deg_s > 1e4:
-                raise ValueError(f"rate_limit_deg_s = {self.rate_limit_deg_s} must be > 0 "
-                                 "(and <= 1e4) deg/s")
+                raise InputError("rate_limit_deg_s", self.rate_limit_deg_s,
+                                 "must be > 0 (and <= 1e4) deg/s")
             if self.bandwidth_hz is not None and not 0.0 < self.bandwidth_hz <= 100.0:
-                raise ValueError(f"bandwidth_hz = {self.bandwidth_hz} must be in (0, 100] Hz")
+                raise InputError("bandwidth_hz", self.bandwidth_hz, "must be in (0, 100] Hz")
         if (self.stuck_actuator is None) != (self.stuck_deg is None):
-            raise ValueError("a stuck fault needs both stuck_actuator (1..4) and stuck_deg")
+            name = "stuck_actuator" if self.stuck_actuator is not None else "stuck_deg"
+            raise InputError(name, getattr(self, name), "a stuck fault needs both "
+                             "stuck_actuator (1..4) and stuck_deg")
         if self.stuck_deg is not None and not U_MIN_DEG <= self.stuck_deg <= U_MAX_DEG:
-            raise ValueError(f"stuck_deg = {self.stuck_deg} outside {U_MIN_DEG}..{U_MAX_DEG}")
+            raise InputError("stuck_deg", self.stuck_deg, f"outside {U_MIN_DEG}..{U_MAX_DEG}")
         for i, h in enumerate(self.holes or []):
             if not 1.0 <= h <= 12.0:
-                raise ValueError(f"holes[{i}] = {h} outside 1..12")
+                raise InputError(f"holes[{i}]", h, "outside 1..12")
         for i, a in enumerate(self.separation_deg or []):
             if not U_MIN_DEG <= a <= U_MAX_DEG:
-                raise ValueError(f"separation_deg[{i}] = {a} outside {U_MIN_DEG}..{U_MAX_DEG}")
+                raise InputError(f"separation_deg[{i}]", a, f"outside {U_MIN_DEG}..{U_MAX_DEG}")
         return self
 
     def angles_deg(self) -> list[float]:
@@ -215,7 +235,7 @@ class Wind(_Section):
     def _bounded(self) -> Wind:
         for i, v in enumerate(self.steady_ned_mps):
             if abs(v) > 30.0:
-                raise ValueError(f"steady_ned_mps[{i}] = {v} beyond +/-30 m/s")
+                raise InputError(f"steady_ned_mps[{i}]", v, "beyond +/-30 m/s")
         return self
 
 
@@ -245,7 +265,7 @@ class Turbulence(_Section):
     @model_validator(mode="after")
     def _no_angular(self) -> Turbulence:
         if self.angular:
-            raise ValueError("angular = true: the simulator adds only the linear gusts (the "
+            raise InputError("angular", True, "the simulator adds only the linear gusts (the "
                              "paper uses no rotary gusts)")
         return self
 
@@ -366,46 +386,54 @@ class Controller(_Section):
     def _weights(self) -> Controller:
         custom = self.design == "lqr-custom"
         if self.design == "python" and not self.factory:
-            raise ValueError("design = 'python' needs factory = 'module:function'")
+            raise InputError("factory", self.factory, "design = 'python' needs factory = "
+                             "'module:function'")
         if self.factory is not None:
             if self.design != "python":
-                raise ValueError(f"factory belongs to design = 'python', not '{self.design}'")
+                raise InputError("factory", self.factory, f"belongs to design = 'python', "
+                                 f"not '{self.design}'")
             if ":" not in self.factory or self.factory.startswith(":") or \
                     self.factory.endswith(":"):
-                raise ValueError(f"factory = {self.factory!r}: must be 'module:function'")
+                raise InputError("factory", self.factory, "must be 'module:function'")
         if self.integral_action is not None and not self.design.startswith(HOSE_DESIGNS):
-            raise ValueError(f"integral_action belongs to the hose-aware designs "
-                             f"('lqr-hose', 'lqr-hose-lag', 'lqr-ff', 'lqr-ff-lag'), not "
-                             f"'{self.design}'")
+            raise InputError("integral_action", self.integral_action, f"belongs to the "
+                             f"hose-aware designs ('lqr-hose', 'lqr-hose-lag', 'lqr-ff', "
+                             f"'lqr-ff-lag'), not '{self.design}'")
         if self.design == "mpc":
             h = 2.0 if self.horizon_s is None else float(self.horizon_s)
             n = round(h / self.period_s)
             if abs(n * self.period_s - h) > 1e-9:
-                raise ValueError(f"horizon_s = {self.horizon_s}: must be a multiple of "
-                                 f"period_s = {self.period_s}")
+                raise InputError("horizon_s", h, f"must be a multiple of period_s = "
+                                 f"{self.period_s}")
             p = 0.0 if self.preview_s is None else float(self.preview_s)
             if not (0.0 <= p <= h):
-                raise ValueError(f"preview_s = {self.preview_s}: must be within 0..horizon_s "
+                raise InputError("preview_s", self.preview_s, f"must be within 0..horizon_s "
                                  f"= {h} s")
         elif self.horizon_s is not None or self.preview_s is not None:
-            raise ValueError(f"horizon_s / preview_s belong to design = 'mpc', not "
-                             f"'{self.design}'")
+            name = "horizon_s" if self.horizon_s is not None else "preview_s"
+            raise InputError(name, getattr(self, name), f"horizon_s / preview_s belong to "
+                             f"design = 'mpc', not '{self.design}'")
         if not custom and (self.q_diag is not None or self.r_diag is not None or self.lag):
-            raise ValueError(f"q_diag / r_diag / lag belong to design = 'lqr-custom'; "
-                             f"'{self.design}' uses the paper's weights (Eqs. 32-33)")
+            name = "q_diag" if self.q_diag is not None else \
+                "r_diag" if self.r_diag is not None else "lag"
+            raise InputError(name, getattr(self, name), f"q_diag / r_diag / lag belong to "
+                             f"design = 'lqr-custom'; '{self.design}' uses the paper's "
+                             f"weights (Eqs. 32-33)")
         if custom:
             if self.q_diag is None or self.r_diag is None:
-                raise ValueError("design = 'lqr-custom' needs q_diag and r_diag")
+                name = "q_diag" if self.q_diag is None else "r_diag"
+                raise InputError(name, None, "design = 'lqr-custom' needs q_diag and r_diag")
             n = 12 if self.lag else 8
             if len(self.q_diag) != n:
-                raise ValueError(f"q_diag has {len(self.q_diag)} entries, needs {n}")
+                raise InputError("q_diag", self.q_diag, f"has {len(self.q_diag)} entries, "
+                                 f"needs {n}")
             for i, q in enumerate(self.q_diag):
                 if not q >= 0.0:
-                    raise ValueError(f"q_diag[{i}] = {q}: Q must be positive semidefinite "
+                    raise InputError(f"q_diag[{i}]", q, "Q must be positive semidefinite "
                                      "(diagonal entries >= 0)")
             for i, r in enumerate(self.r_diag):
                 if not r > 0.0:
-                    raise ValueError(f"r_diag[{i}] = {r}: R must be positive definite "
+                    raise InputError(f"r_diag[{i}]", r, "R must be positive definite "
                                      "(diagonal entries > 0)")
         return self
 
@@ -482,21 +510,21 @@ class Scenario(_Section):
     @model_validator(mode="after")
     def _receiver_needs(self) -> Scenario:
         if self.receiver.enabled and not self.forebody.enabled:
-            raise ValueError("receiver.enabled needs forebody.enabled = true (the probe "
-                             "follows the forebody's approach)")
+            raise InputError("receiver.enabled", True, "needs forebody.enabled = true (the "
+                             "probe follows the forebody's approach)")
         if self.controller.receiver_mode != "off":
             if not self.receiver.enabled:
-                raise ValueError(f"controller.receiver_mode = '{self.controller.receiver_mode}'"
-                                 " needs receiver.enabled = true")
+                raise InputError("controller.receiver_mode", self.controller.receiver_mode,
+                                 "needs receiver.enabled = true")
             if self.controller.design in ("python", "mpc"):
-                raise ValueError(f"controller.receiver_mode needs an LQR design, not "
-                                 f"'{self.controller.design}'")
+                raise InputError("controller.receiver_mode", self.controller.receiver_mode,
+                                 f"needs an LQR design, not '{self.controller.design}'")
             if self.sensors.enabled:
-                raise ValueError("controller.receiver_mode runs the law as a Python "
-                                 "controller on perfect drogue measurements: sensors.enabled "
-                                 "must be false")
+                raise InputError("sensors.enabled", True, "controller.receiver_mode runs "
+                                 "the law as a Python controller on perfect drogue "
+                                 "measurements: sensors.enabled must be false")
         if self.receiver.contact and not self.receiver.enabled:
-            raise ValueError("receiver.contact needs receiver.enabled = true")
+            raise InputError("receiver.contact", True, "needs receiver.enabled = true")
         return self
 
 
@@ -528,20 +556,38 @@ def _merge(base: dict[str, Any], upd: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _plain(value: Any) -> Any:
+    """Numpy scalars and arrays, and tuples, as the plain Python values a TOML file gives
+    (the strict validation refuses ``np.int64(2)`` for an integer and a tuple for a list)."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _plain(value.tolist())
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
 def scenario_from_dict(data: dict[str, Any]) -> Scenario:
     """Validate a parsed scenario; errors as :class:`InputError` naming the field."""
+    if not isinstance(data, dict):
+        raise InputError("scenario", data, "must be a dict of sections")
+    data = _plain(data)
     _check_keys(Scenario, data, "")
     try:
         sc = Scenario.model_validate(data)
     except ValidationError as exc:
         err = exc.errors()[0]
-        loc = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in err["loc"])
-        loc = loc.removeprefix(".")   # wind.steady_ned_mps[0], as the file's key reads
-        value = err.get("input")
+        loc, value, why = first_validation_error(exc.errors())  # wind.steady_ned_mps[0]
+        cause = (err.get("ctx") or {}).get("error")
+        if isinstance(cause, InputError):  # a model-level check names its own field
+            raise InputError(f"{loc}.{cause.field}" if loc else cause.field, cause.value,
+                             cause.why) from None
         if isinstance(value, dict):  # a model-level check: report its message only
             value = "(section)"
-        raise InputError(loc or "scenario", value,
-                         err["msg"].removeprefix("Value error, ")) from None
+        raise InputError(loc or "scenario", value, why) from None
     if sc.run.substeps != "auto":  # a fixed count: the RK4 step it leaves (dynamics.limits)
         check_links_step(sc.hose.links, sc.run.dt_s / sc.run.substeps)
     return sc
@@ -551,9 +597,12 @@ def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a TOML scenario file."""
     p = Path(path)
     try:
-        text = p.read_text()
+        text = p.read_text(encoding="utf-8")   # TOML is UTF-8
     except OSError as exc:
         raise InputError("scenario file", str(p), f"cannot read: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise InputError("scenario file", str(p), f"not a TOML (UTF-8 text) file: byte "
+                         f"{exc.start} is not UTF-8") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
