@@ -376,6 +376,7 @@ def test_an_interrupted_campaign_says_what_it_holds_and_resumes(tmp_path, monkey
     assert f"ran {8 - held} runs" in text and f"{held} already stored" in text
 
 
+@pytest.mark.filterwarnings("ignore:invalid value encountered in cast:RuntimeWarning")
 def test_weights_without_a_stabilising_lqr_name_the_scenario_key():
     """Before: ``Q = 'weights': Riccati equation has no stabilising solution`` (the LQR's
     argument name and a placeholder value); now the scenario key and its value."""
