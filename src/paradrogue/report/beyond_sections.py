@@ -275,6 +275,10 @@ def station_keeping_section(ctx: Context) -> Section:
     sweep = sk.turbulence_scale_sweep(scales, seeds, with_bound=not ctx.quick,
                                       bound_seeds=seeds[:2], minimax=False)
     preview = sk.preview_study(seeds=seeds)
+    # when were the worst case's misses decided? (about 1 min)
+    leads = (1.5,) if ctx.quick else (1.0, 1.5, 2.0, 3.0)
+    committed = sk.committed_study("worst-case", ("mpc",) if ctx.quick else ("mpc", "lqr-ff"),
+                                   seeds, leads)
     lag = sk.lag_mismatch_sweep(lag_factors, lag_seeds)
     # do the verdicts hold beyond the six seeds? MPC and lqr-ff on 50 (about 1 min)
     dist_seeds = tuple(range(first, first + (8 if ctx.quick else 50)))
@@ -284,6 +288,7 @@ def station_keeping_section(ctx: Context) -> Section:
                                      "bound_cases": list(bound_cases),
                                      "turbulence_scales": list(scales),
                                      "lag_mismatch_seeds": list(lag_seeds),
+                                     "committed_leads_s": list(leads),
                                      "lag_factors": list(lag_factors)}
 
     def cell(d):
@@ -320,6 +325,24 @@ def station_keeping_section(ctx: Context) -> Section:
     tables.append(Table("MPC with gust foresight (worst case): medians RMS / max after 5 s [m]",
                         ["preview", "RMS / max"],
                         [[f"{p['preview_s']:g} s", cell(p)] for p in preview]))
+    com_rows = []
+    for c in committed:
+        for i, p in enumerate(c["leads_s"]):
+            med = c["median_committed_max_m"][i]
+            com_rows.append([c["design"], f"{c['median_max_error_after_5s_m']:.3f}",
+                             f"{p:g} s", ", ".join(f"{r['leads'][i]['committed_max_m']:.3f}"
+                                                  for r in c["per_seed"]),
+                             f"{med:.3f}", "within" if med <= c["target_max_m"] else
+                             "above: no continuation found"])
+    tables.append(Table(
+        "When were the worst case's misses decided? From the design's own state p s before "
+        "its largest error after 5 s, the smallest max error [m] over the rest of that "
+        "episode that any command sequence reaches with the gusts and the receiver known "
+        "in advance (the bound's optimiser from that state; a local optimum, "
+        f"studies.station_keeping.committed_error); target max "
+        f"{sk.TARGETS['worst-case'][1]:g} m",
+        ["design", "own median max", "p", "committed max per seed", "median",
+         "against the target"], com_rows))
     tables.append(Table(f"Plant lag x factor (design lag nominal), bandwidth-25, "
                         f"{len(lag_seeds)} seeds: P(hold 5 cm after 5 s) [95 % Wilson] and "
                         "median max error after 5 s [95 % bootstrap]",
@@ -385,7 +408,8 @@ def station_keeping_section(ctx: Context) -> Section:
             "physically out of reach. MPC is the constraint-aware linear MPC (hard travel "
             "and rate constraints), lqr-ff the compiled hose LQR with the gust feed-forward.")
     return Section("station_keeping", "", text=text, numbers={
-        "seeds": list(seeds), "distribution": dist}, claims=claims, tables=tables,
+        "seeds": list(seeds), "distribution": dist, "committed": committed}, claims=claims,
+        tables=tables,
         figures=[make_figure("station_keeping_scale", "Error after 5 s against the "
                              "turbulence scale (worst case)", fig)])
 
