@@ -510,3 +510,19 @@ def test_a_campaign_manifest_that_is_not_an_object_is_named(tmp_path):
     (tmp_path / "campaign.json").write_text("[1, 2]")
     with pytest.raises(InputError, match="campaign.json = .*not a campaign manifest"):
         RunStore(tmp_path).read_manifest()
+
+
+def test_fixed_substeps_below_the_elastic_hose_axial_mode_are_refused():
+    """Before: ``run.substeps = 1`` with an elastic hose passed the schema's check (which
+    covers the bending modes) and the run diverged at the first steps; now prepare names
+    run.substeps, the axial mode and the count it needs, and 'auto' or that count run."""
+    from paradrogue.scenarios.run import prepare, resolve_scenario
+
+    sc = resolve_scenario("worst-case").with_changes(
+        {"hose": {"links": 5, "axial_stiffness_N": 1e10}, "run": {"substeps": 1}})
+    with pytest.raises(InputError, match="axial mode") as ei:
+        prepare(sc, 1)
+    assert ei.value.field == "run.substeps"
+    need = int(str(ei.value).split("needs at least ")[1].split()[0])
+    assert prepare(sc.with_changes({"run": {"substeps": "auto"}}), 1).substeps == need
+    assert prepare(sc.with_changes({"run": {"substeps": need}}), 1).substeps == need

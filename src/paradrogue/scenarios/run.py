@@ -280,6 +280,17 @@ def prepare(sc: Scenario, seed: int | None = None, control: bool | None = None,
         omega_max = max(omega_max, omega_axial)
     substeps = (rk4_substeps(sc.run.dt_s, omega_max) if sc.run.substeps == "auto"
                 else int(sc.run.substeps))
+    if plant.layout.elastic and sc.run.substeps != "auto":
+        # the schema's check of a fixed count covers the bending modes (dynamics.limits);
+        # the axial mode of an elastic hose is known only here
+        need = rk4_substeps(sc.run.dt_s, omega_axial)
+        if substeps < need:
+            raise InputError("run.substeps", sc.run.substeps,
+                             f"the elastic hose's highest axial mode ({omega_axial:.0f} rad/s "
+                             f"with hose.axial_stiffness_N = "
+                             f"{plant.param('hose_axial_stiffness_N'):g} N) needs at least "
+                             f"{need} RK4 substeps of run.dt_s = {sc.run.dt_s:g} s; "
+                             "'auto' picks them")
     return Prepared(sc, plant, x0, np.asarray(u_trim, float), cat, "trim.static_equilibrium",
                     ref, spec, reg, np.asarray(u_trim, float), plant_act, seed, gusts, fb,
                     py, alpha_ref, design_act, py_sensors, substeps, omega_max, omega_axial,
