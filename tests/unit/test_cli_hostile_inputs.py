@@ -9,7 +9,6 @@ partial file (no temporary or staging file, no output file of a failed command).
 from __future__ import annotations
 
 import contextlib
-import io
 import json
 import math
 import os
@@ -24,7 +23,7 @@ from hypothesis import strategies as st
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from paradrogue.cli import main  # noqa: E402
+from cli_exit import run_cli_captured  # noqa: E402
 
 STEP_BUDGET = "2000"   # 50 s at the default step: every generated run stays cheap
 SETTINGS = settings(max_examples=150, deadline=None, derandomize=True,
@@ -38,22 +37,15 @@ NAMES_A_FIELD = re.compile(r"^error: (\S.*? = .+|--[a-z-]+ .+|Invalid value for 
 
 
 def run_cli(args: list[str]) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
     old = os.environ.get("PARADROGUE_MAX_STEPS")
     os.environ["PARADROGUE_MAX_STEPS"] = STEP_BUDGET
     try:
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            try:
-                main(args)
-                code = 0
-            except SystemExit as exc:
-                code = int(exc.code or 0)
+        return run_cli_captured(args)
     finally:
         if old is None:
             os.environ.pop("PARADROGUE_MAX_STEPS", None)
         else:
             os.environ["PARADROGUE_MAX_STEPS"] = old
-    return code, out.getvalue(), err.getvalue()
 
 
 def leftovers(root: Path) -> list[str]:

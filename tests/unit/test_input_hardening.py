@@ -3,11 +3,18 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from paradrogue.errors import InputError
-from paradrogue.scenarios.schema import scenario_from_dict
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from cli_exit import run_cli_captured  # noqa: E402
+
+from paradrogue.errors import InputError  # noqa: E402
+from paradrogue.scenarios.schema import scenario_from_dict  # noqa: E402
 
 
 @pytest.mark.parametrize("data, field", [
@@ -197,22 +204,6 @@ def test_a_wind_source_or_an_aero_model_that_raises_is_an_input_error():
     assert "np.float64" not in exc.value.why   # the call shown with plain numbers
 
 
-def _cli(args):
-    import contextlib
-    import io
-
-    from paradrogue.cli import main
-
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            main(args)
-            code = 0
-        except SystemExit as exc:
-            code = int(exc.code or 0)
-    return code, out.getvalue(), err.getvalue()
-
-
 @pytest.mark.parametrize("body, field", [
     ("class C:\n    period_s = 0.1\n    def step(self, t, m):\n        raise ValueError('x')\n"
      "def make():\n    return C()\n", "controller.step"),
@@ -225,7 +216,7 @@ def test_cli_a_failing_python_controller_is_one_line(tmp_path, body, field):
     f = tmp_path / "s.toml"
     f.write_text(f'[controller]\nenabled = true\ndesign = "python"\n'
                  f'factory = "{tmp_path / "ctl.py"}:make"\n[run]\nduration_s = 1.0\n')
-    code, out, err = _cli(["simulate", str(f), "--json"])
+    code, out, err = run_cli_captured(["simulate", str(f), "--json"])
     assert code == 2 and "Traceback" not in err, err
     assert err.strip().startswith(f"error: {field} = ") and len(err.strip().splitlines()) == 1
 
@@ -338,11 +329,7 @@ def test_an_interrupted_campaign_says_what_it_holds_and_resumes(tmp_path, monkey
     """Ctrl-C during ``paradrogue campaign`` (a KeyboardInterrupt after the 3rd stored row,
     simulated): exit 130 and a line naming how many runs the store holds and the command
     that continues (before: only "aborted"); the resume then completes the campaign."""
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from campaign_standin import write_campaign
+    from campaign_standin import write_campaign  # tests/ is on the path (module top)
 
     import paradrogue.campaign.runner as runner
 
@@ -365,13 +352,13 @@ def test_an_interrupted_campaign_says_what_it_holds_and_resumes(tmp_path, monkey
     monkeypatch.setattr(runner, "run_campaign", interrupted)
     args = ["campaign", str(path), "--runs", "8", "--workers", "1", "--batch-size", "1",
             "--out", str(out), "--no-progress"]
-    code, _, err = _cli(args)
+    code, _, err = run_cli_captured(args)
     assert code == 130 and "Traceback" not in err, err
     line = next(ln for ln in err.splitlines() if ln.startswith("interrupted: "))
     held = int(line.split()[1])
     assert 1 <= held < 8 and f"of 8 runs stored in {out}" in line and "--resume" in line
     monkeypatch.setattr(runner, "run_campaign", real)
-    code, text, err = _cli(args + ["--resume"])
+    code, text, err = run_cli_captured(args + ["--resume"])
     assert code == 0, err
     assert f"ran {8 - held} runs" in text and f"{held} already stored" in text
 
@@ -437,7 +424,7 @@ def test_report_refuses_an_out_directory_holding_other_files_before_any_study(tm
 
     monkeypatch.setattr(build, "build_report", no_studies)
     (tmp_path / "thesis.tex").write_text("precious")
-    code, _, err = _cli(["report", "--out", str(tmp_path), "--quick"])
+    code, _, err = run_cli_captured(["report", "--out", str(tmp_path), "--quick"])
     assert code == 2 and err.startswith(f"error: out = '{tmp_path}': exists and holds files "
                                         "that are not a report's (thesis.tex)"), err
     assert (tmp_path / "thesis.tex").read_text() == "precious"
@@ -445,7 +432,7 @@ def test_report_refuses_an_out_directory_holding_other_files_before_any_study(tm
     (old / "figures").mkdir(parents=True)
     (old / "report.html").write_text("old")
     with pytest.raises(AssertionError, match="must not run"):   # accepted: the studies start
-        _cli(["report", "--out", str(old), "--quick"])
+        run_cli_captured(["report", "--out", str(old), "--quick"])
 
 
 def test_fmu_out_through_a_file_is_refused_up_front_naming_out(tmp_path):
@@ -453,7 +440,8 @@ def test_fmu_out_through_a_file_is_refused_up_front_naming_out(tmp_path):
     scenario was resolved (the atomic write's own field name and errno); now ``--out``'s
     check before any work, as every other command's."""
     (tmp_path / "afile").write_text("x")
-    code, _, err = _cli(["fmu", "open-loop", "--out", str(tmp_path / "afile" / "x.fmu")])
+    code, _, err = run_cli_captured(["fmu", "open-loop", "--out",
+                                     str(tmp_path / "afile" / "x.fmu")])
     assert code == 2 and err.startswith("error: out = ") and "is a file, not a directory" in err
     assert (tmp_path / "afile").read_text() == "x"
 
@@ -498,7 +486,7 @@ def test_a_scenario_or_campaign_file_that_is_not_utf8_is_one_line(tmp_path):
                           str(tmp_path / "o1")], "error: campaign file = "),
                         (["campaign", str(tmp_path / "c2.toml"), "--runs", "1", "--out",
                           str(tmp_path / "o2")], "error: scenario = 'bin.toml'")]:
-        code, _, err = _cli(args)
+        code, _, err = run_cli_captured(args)
         assert code == 2 and err.startswith(start) and "UTF-8" in err, err
         assert len(err.strip().splitlines()) == 1
     assert not (tmp_path / "o1").exists() and not (tmp_path / "o2").exists()
