@@ -234,7 +234,7 @@ class CampaignSpec(BaseModel):
 
 def _validation_to_input_error(exc: ValidationError, prefix: str, raw: Any) -> InputError:
     err = exc.errors()[0]
-    loc, value, msg = first_validation_error(exc.errors())
+    loc, _, msg = first_validation_error(exc.errors())
     field = (f"{prefix}.{loc}" if prefix and loc else prefix or loc) or "campaign"
     value = err.get("input", raw)
     if err["type"] == "extra_forbidden":

@@ -595,6 +595,13 @@ class BoundResult:
                 "replays": self.replays, "history": self.history}
 
 
+def plant_travel_deg(plant: PackedPlant) -> tuple[float, float]:
+    """The strut travel (lo, hi) [deg] the commands live in: the plant's clip within holes
+    12..1."""
+    return (float(max(U_MIN_DEG, plant.param("u_min_deg"))),
+            float(min(U_MAX_DEG, plant.param("u_max_deg"))))
+
+
 def _metrics(err: np.ndarray) -> tuple[float, float]:
     mag = np.hypot(err[:, 0], err[:, 1])
     return float(np.sqrt(np.mean(mag**2))), float(mag.max())
@@ -681,8 +688,7 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
         smoothing = 1e-9 if variant == "rms" else 1e-7
     if smoothing < 0.0:
         raise InputError("smoothing", smoothing, "must be >= 0")
-    umin = float(max(U_MIN_DEG, plant.param("u_min_deg")))
-    umax = float(min(U_MAX_DEG, plant.param("u_max_deg")))
+    umin, umax = plant_travel_deg(plant)
     u = np.clip(u0, umin, umax)
     tau = plant.param("tau_s")
     rate_max = plant.param("rate_limit_deg_s")
@@ -812,4 +818,5 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
                        rp_true.slip_fraction, hold_max, replays, history)
 
 
-__all__ = ["clairvoyant_bound", "BoundResult", "replay", "Replay", "VARIANTS"]
+__all__ = ["clairvoyant_bound", "BoundResult", "replay", "Replay", "VARIANTS",
+           "plant_travel_deg"]

@@ -311,8 +311,7 @@ def committed_error(case: str, family: str, seed: int,
     error_at_t0_m, pair_authority_at_t0, design_slips, design_max_m, bound_max_m,
     committed_max_m, converged, iterations}]}``.
     """
-    from ..aero.struts import U_MAX_DEG, U_MIN_DEG
-    from ..control.bound import clairvoyant_bound
+    from ..control.bound import clairvoyant_bound, plant_travel_deg
     from ..dynamics.friction import MODE_STICK
     from ..dynamics.records import DiagView
     from ..scenarios.run import integrate_prepared, prepare
@@ -332,6 +331,7 @@ def committed_error(case: str, family: str, seed: int,
     i_max = int(np.flatnonzero(win)[np.argmax(mag[win])])
     t_max = float(t[i_max])
     t_end = float(t[-1])
+    u_lo, u_hi = plant_travel_deg(prep.plant)
     out = {"case": case, "design": design_name(family, sc.actuators.dynamics != "ideal"),
            "seed": int(seed), "t_max_s": t_max, "max_error_after_5s_m": float(mag[i_max]),
            "leads": []}
@@ -351,8 +351,6 @@ def committed_error(case: str, family: str, seed: int,
                               u_seq, variant="minimax", window_s=w0, t0_s=float(t[k0]),
                               stick_at_start=stick, max_iterations=max_iterations, tol=tol,
                               keep_stuck=not slips)
-        u_lo = max(U_MIN_DEG, prep.plant.param("u_min_deg"))
-        u_hi = min(U_MAX_DEG, prep.plant.param("u_max_deg"))
         uc = raw.u_cmd_deg[k0]
         pair = max(abs(uc[0] - uc[2]), abs(uc[1] - uc[3])) / (u_hi - u_lo)
         out["leads"].append({"lead_s": float(p), "t0_s": float(t[k0]),
