@@ -104,12 +104,25 @@ def first_validation_error(errors: list[dict[str, Any]]) -> tuple[str, Any, str]
 SEED_MAX = 2**63 - 1   # the largest seed every entry accepts (schema, CLI, campaigns)
 
 
-def check_seed(field: str, value: Any) -> int:
-    """Return ``value`` as an int if it is an integer (Python or numpy, not a bool) in
-    ``0..SEED_MAX``; else raise `InputError` (a float or a string is not truncated)."""
+def _is_int(value: Any) -> bool:
+    """An integer, Python or numpy, and not a bool (a float or a string is not one)."""
     import numpy as np
 
-    if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer):
+    return not isinstance(value, bool | np.bool_) and isinstance(value, int | np.integer)
+
+
+def check_int(field: str, value: Any, minimum: int, note: str = "") -> int:
+    """Return ``value`` as an int if it is an integer (:func:`_is_int`) >= ``minimum``; else
+    raise `InputError` (nothing is truncated). ``note`` ends the reason (what it is)."""
+    if not _is_int(value) or int(value) < minimum:
+        raise InputError(field, value, f"must be an integer >= {minimum}{note}")
+    return int(value)
+
+
+def check_seed(field: str, value: Any) -> int:
+    """Return ``value`` as an int if it is an integer (:func:`_is_int`) in ``0..SEED_MAX``;
+    else raise `InputError` (a float or a string is not truncated)."""
+    if not _is_int(value):
         raise InputError(field, value, "must be an integer >= 0")
     if not 0 <= int(value) <= SEED_MAX:
         raise InputError(field, value, f"must be within 0..2**63 - 1 = {SEED_MAX}")

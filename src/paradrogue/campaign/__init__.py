@@ -11,9 +11,7 @@ import types
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from ..errors import InputError
+from ..errors import InputError, check_int
 from .executors import DaskExecutor, LocalPoolExecutor, RunTask
 from .runner import prepare, prepare_file, replay_run, run_campaign
 from .spec import PARAMETERS, CampaignSpec, load_campaign, parse_campaign
@@ -58,11 +56,9 @@ def run_file(spec: str | Path, runs: int, out: str | Path, workers: int | None =
 
     # checked before any work, as the CLI does: not truncated (runs=2.5 ran 2 runs), and an
     # --out through a file named, not a NotADirectoryError
-    if isinstance(runs, bool) or not isinstance(runs, int | np.integer) or runs < 1:
-        raise InputError("runs", runs, "must be an integer >= 1")
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer)
-                             or seed < 0):
-        raise InputError("seed", seed, "must be an integer >= 0 (the root entropy)")
+    check_int("runs", runs, 1)
+    if seed is not None:  # no 2**63 cap: SeedSequence takes any root entropy
+        check_int("seed", seed, 0, " (the root entropy)")
     check_output("out", out, is_dir=True)
     prepared = prepare_file(spec, seed)
     if scheduler is not None or dask_local is not None:
