@@ -22,6 +22,16 @@ class BoundedCache:
     def clear(self) -> None:
         self._d.clear()
 
+    def get(self, key: Hashable) -> Any:
+        """The value stored under ``key``, else None."""
+        return self._d.get(key)
+
+    def put(self, key: Hashable, value: Any) -> None:
+        """Store ``value`` under ``key`` (all entries dropped first when full)."""
+        if key not in self._d and len(self._d) >= self.maxsize:
+            self._d.clear()
+        self._d[key] = value
+
     def get_or_make(self, key: Hashable, make: Callable[[], Any]) -> Any:
         """The value stored under ``key``, else ``make()`` stored there. An unhashable
         ``key`` (e.g. a list among the inputs) is not cached: ``make()`` is returned, or

@@ -35,6 +35,32 @@ def test_pooled_studies_equal_serial() -> None:
         pooled = _studies()
         assert pool.workers() == 2
     assert pooled == serial  # every float bit for bit, the same structure
+    with sk.shared_runs():  # and with the runs shared between the studies
+        assert _studies() == serial
+
+
+def test_a_repeated_design_run_is_made_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The studies share their runs: the same arguments are run once per process (the
+    result a copy), other overrides or seeds are other runs."""
+    made: list[tuple] = []
+
+    def fake(case, family, scale, seed, overrides=None):
+        made.append((case, family, scale, seed, overrides))
+        return {"seed": seed, "over": overrides}
+
+    monkeypatch.setattr(sk, "_design_run", fake)
+    with sk.shared_runs():
+        a = sk.design_runs([("c", "mpc", 1.0, 1), ("c", "mpc", 1.0, 2), ("c", "mpc", 1.0, 1)])
+        b = sk.design_runs([("c", "mpc", 1.0, 2), ("c", "mpc", 1.0, 2, {"k": 1.0}),
+                            ("c", "mpc", 1, 2, None)])
+        assert [m["seed"] for m in a] == [1, 2, 1] and b[1]["over"] == {"k": 1.0}
+        assert made == [("c", "mpc", 1.0, 1, None), ("c", "mpc", 1.0, 2, None),
+                        ("c", "mpc", 1.0, 2, {"k": 1.0})]
+        a[0]["seed"] = 99  # a copy: the stored run is not changed through it
+        assert sk.design_runs([("c", "mpc", 1.0, 1)])[0]["seed"] == 1
+    made.clear()
+    sk.design_runs([("c", "mpc", 1.0, 1), ("c", "mpc", 1.0, 1)])  # outside: every call runs
+    assert len(made) == 2
 
 
 def test_worker_failure_names_the_call() -> None:

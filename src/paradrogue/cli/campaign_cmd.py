@@ -33,7 +33,7 @@ def campaign() -> None:
 
 def _summary_figure(rows: list[dict[str, Any]], summary: dict[str, Any]):
     from ..campaign.summary import HEADLINE_METRICS
-    from ..plots import new_figure
+    from ..plots import new_figure, tight_layout
 
     ok = [r for r in rows if r.get("status") == "ok"]
     fig, axes = new_figure(2, 2, figsize=(10, 7))
@@ -61,7 +61,7 @@ def _summary_figure(rows: list[dict[str, Any]], summary: dict[str, Any]):
         title += (f"; P(hold {tol * 100:g} cm after 5 s) = {hold['probability']:.3f} "
                   f"[{lo:.3f}, {hi:.3f}]")
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -90,24 +91,24 @@ def report_progress(show_progress: bool | None) -> Iterator[Callable[[str, int, 
                        rp.TimeRemainingColumn(),
                        console=Console(stderr=True, force_terminal=show_progress or None),
                        transient=False)
-    state: dict[str, Any] = {"step": None, "label": None}
+    steps: dict[str, Any] = {}  # label -> its bar: the pieces of every section in flight
+    lock = threading.Lock()     # the sections report from their own threads
     sections = bars.add_task("report", total=None)
 
     def on_section(title: str, i: int, n: int) -> None:
-        bars.update(sections, description=f"report [{i}/{n}] {title}", completed=i, total=n)
-        if state["step"] is not None:
-            bars.remove_task(state["step"])
-            state["step"] = state["label"] = None
+        what = "" if title in ("starting", "done") else f", last done: {title}"
+        bars.update(sections, description=f"report [{i}/{n} sections{what}]", completed=i,
+                    total=n)
 
     def sink(label: str, done: float, total: float | None) -> None:
         if label == "report sections":
             return
-        if label != state["label"]:
-            if state["step"] is not None:
-                bars.remove_task(state["step"])
-            state["step"] = bars.add_task(f"  {label}", total=total)
-            state["label"] = label
-        bars.update(state["step"], completed=done, total=total)
+        with lock:
+            if label not in steps:
+                steps[label] = bars.add_task(f"  {label}", total=total)
+            bars.update(steps[label], completed=done, total=total)
+            if total is not None and done >= total:
+                bars.remove_task(steps.pop(label))
 
     with bars, _progress.listening(sink):
         yield on_section

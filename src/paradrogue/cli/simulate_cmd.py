@@ -58,7 +58,7 @@ def _summary_lines(name: str, summary: dict, m: dict, seed: int, wall: float) ->
 
 
 def _overview_plot(res, path: Path) -> None:
-    from ..plots import new_figure, save_figure
+    from ..plots import new_figure, save_figure, tight_layout
 
     t = res.t_s
     fig, axs = new_figure(4, 1, figsize=(8, 10), sharex=True)
@@ -76,7 +76,7 @@ def _overview_plot(res, path: Path) -> None:
     axs[3].set_ylabel("joint mode\n0 stick 1 slip")
     axs[3].set_xlabel("time [s]")
     fig.suptitle(f"paradrogue simulate: {res.meta.get('scenario', '')}")
-    fig.tight_layout()
+    tight_layout(fig)
     save_figure(fig, path, dpi=110)
 
 

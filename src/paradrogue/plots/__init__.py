@@ -5,6 +5,6 @@ Physics modules never import this package.
 
 from __future__ import annotations
 
-from ..figure_io import new_figure, save_figure
+from ..figure_io import new_figure, save_figure, tight_layout
 
-__all__ = ["new_figure", "save_figure"]
+__all__ = ["new_figure", "save_figure", "tight_layout"]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from . import new_figure
+from . import new_figure, tight_layout
 
 
 def hose_study_figure(study: dict[str, Any]):
@@ -34,7 +34,7 @@ def hose_study_figure(study: dict[str, Any]):
             ylabel="median max error after 5 s [m]", title="Worst case (Fig. 12 setting)")
     ax1.grid(True, alpha=0.3)
     ax1.legend(fontsize=8)
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -68,7 +68,7 @@ def robustness_figure(studies: list[dict[str, Any]]):
     ax1.grid(True, axis="x", alpha=0.3)
     if studies:
         ax1.legend(fontsize=7, loc="best", title="campaign", title_fontsize=7)
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 

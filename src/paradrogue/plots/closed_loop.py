@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from . import new_figure
+from . import new_figure, tight_layout
 
 
 def error_with_without_control(res_off: Any, res_on: Any, tol_m: float = 0.05,
@@ -30,7 +30,7 @@ def error_with_without_control(res_off: Any, res_on: Any, tol_m: float = 0.05,
     axes[1].axhspan(-tol_m, tol_m, color="g", alpha=0.15, label=f"+/-{tol_m * 100:g} cm")
     axes[1].axvline(5.0, color="gray", ls="--", lw=0.8)
     fig.suptitle(title or "Drogue position error without and with control (cf. Fig. 12)")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -54,7 +54,7 @@ def forebody_approach(res: Any, title: str = ""):
         ax.grid(True)
         ax.legend(loc="best")
     fig.suptitle(title or "Receiver approach and induced wind (cf. Fig. 11)")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -74,7 +74,7 @@ def actuators(res: Any, title: str = ""):
     ax.grid(True)
     ax.legend(loc="best", ncol=4)
     ax.set_title(title or "Actuators")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -98,5 +98,5 @@ def bandwidth_study(rows: list[dict], title: str = ""):
     ax.grid(True, which="both")
     ax.legend(loc="best")
     ax.set_title(title or "Actuator bandwidth study")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from . import new_figure
+from . import new_figure, tight_layout
 
 
 def whip_grid_figure(study: dict[str, Any]):
@@ -35,7 +35,7 @@ def whip_grid_figure(study: dict[str, Any]):
     fig.suptitle(f"Contact with the {study['scenario']} scenario, no turbulence: whip, "
                  "peak tension and slack against the closure speed and the take-up's "
                  "response time", fontsize=10)
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import new_figure
+from . import new_figure, tight_layout
 
 
 def bow_wave_figure(t_s: np.ndarray, tip_rel_ned_m: np.ndarray, wind_ned_mps: np.ndarray):
@@ -20,7 +20,7 @@ def bow_wave_figure(t_s: np.ndarray, tip_rel_ned_m: np.ndarray, wind_ned_mps: np
     for a in (a1, a2):
         a.grid(True, alpha=0.3)
         a.legend()
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -34,5 +34,5 @@ def turbulence_psd_figure(f_hz: np.ndarray, psd_est: np.ndarray, psd_model: np.n
     ax.set(xlabel="frequency [Hz]", ylabel="one-sided PSD [(m/s)^2/Hz]", title=title)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, ncol=2)
-    fig.tight_layout()
+    tight_layout(fig)
     return fig

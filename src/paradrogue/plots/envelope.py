@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from . import new_figure
+from . import new_figure, tight_layout
 
 
 def envelope_figure(envs: Sequence[Any], optimal: Sequence[Any] | None = None):
@@ -48,5 +48,5 @@ def envelope_figure(envs: Sequence[Any], optimal: Sequence[Any] | None = None):
         ax.text(0.01, 0.01, "each relative to its own natural catenary", fontsize=8,
                 transform=ax.transAxes)
     ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.02, 0.5))
-    fig.tight_layout()
+    tight_layout(fig)
     return fig

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from . import new_figure
+from . import new_figure, tight_layout
 
 
 def estimation_figure(res: dict[str, Any]):
@@ -28,5 +28,5 @@ def estimation_figure(res: dict[str, Any]):
         ax.grid(True)
         ax.legend()
     axes[0].set_ylabel("max |e| after 5 s [m]")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from . import new_figure
+from . import new_figure, tight_layout
 
 
 def _throat(res: Any):
@@ -50,7 +50,7 @@ def capture_approach(res: Any, title: str = ""):
         if m["crossing"] else "no crossing"
     miss = "" if m["miss_distance_m"] is None else f", miss {m['miss_distance_m']:.3f} m"
     fig.suptitle(title or f"Probe against the drogue: {state}{miss}")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 
@@ -78,7 +78,7 @@ def contact_response(res: Any, title: str = ""):
         ax.grid(True)
         ax.legend(loc="best", fontsize=8)
     fig.suptitle(title or "Contact impact: latched probe pushes the drogue forward")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from . import new_figure
+from . import new_figure, tight_layout
 
 
 def _grid_field(wake, north_m, e, d):
@@ -69,7 +69,7 @@ def wake_field_figure(study: dict[str, Any], wakes: dict[str, Any]):
                title=f"downwash in the vertical plane east = {on[-1, 1]:.1f} m")
         ax.invert_yaxis()
         ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig
 
 

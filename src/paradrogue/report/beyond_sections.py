@@ -11,8 +11,7 @@ def hose_lqr_section(ctx: Context) -> Section:
     """Beyond the paper: the hose-aware LQR (lqr-hose) on the worst case and the bandwidth
     cases. Its rows are not the paper's claims (holds = None); the paper's 5 cm and 15 deg/s
     are the yardsticks."""
-    import matplotlib.pyplot as plt
-
+    from ..figure_io import new_figure
     from ..scenarios.run import prepare, resolve_scenario, simulate_prepared
     from ..studies import hose_lqr
 
@@ -64,7 +63,7 @@ def hose_lqr_section(ctx: Context) -> Section:
               {"smallest_holding_rate_deg_s": small}),
     ]
     sc = resolve_scenario(hose_lqr.HOSE_SCENARIO)
-    fig, ax = plt.subplots(figsize=(8, 3.4))
+    fig, ax = new_figure(figsize=(8, 3.4))
     for design, lab in (("lqr-paper", "paper's design (Eqs. 32-33)"),
                         ("lqr-hose", "hose-aware design (beyond the paper)")):
         r, _ = simulate_prepared(prepare(hose_lqr.with_design(sc, design), seeds[0]))
@@ -273,20 +272,22 @@ def station_keeping_section(ctx: Context) -> Section:
     lag_factors = (0.5, 1.5) if ctx.quick else (0.5, 0.75, 1.0, 1.25, 1.5)
     # the bound's minimax variant for the worst case (the Fig. 12 verdict), the QP elsewhere
     # (its max an upper estimate); about 4 min on 2 cores
-    rows = sk.station_keeping_table(seeds, cases, minimax_cases=("worst-case",),
-                                    bound_cases=bound_cases)
-    # the QP bound at every scale on the first two seeds
-    sweep = sk.turbulence_scale_sweep(scales, seeds, with_bound=not ctx.quick,
-                                      bound_seeds=seeds[:2], minimax=False)
-    preview = sk.preview_study(seeds=seeds)
-    # when were the worst case's misses decided? (about 1 min)
     leads = (1.5,) if ctx.quick else (1.0, 1.5, 2.0, 3.0)
-    committed = sk.committed_study("worst-case", ("mpc",) if ctx.quick else ("mpc", "lqr-ff"),
-                                   seeds, leads)
-    lag = sk.lag_mismatch_sweep(lag_factors, lag_seeds)
-    # do the verdicts hold beyond the six seeds? MPC and lqr-ff on 50 (about 1 min)
     dist_seeds = tuple(range(first, first + (8 if ctx.quick else 50)))
-    dist = sk.seed_distribution(cases, dist_seeds, sample_size=len(seeds))
+    with sk.shared_runs():  # a run asked for by two of the studies is made once
+        rows = sk.station_keeping_table(seeds, cases, minimax_cases=("worst-case",),
+                                        bound_cases=bound_cases)
+        # the QP bound at every scale on the first two seeds
+        sweep = sk.turbulence_scale_sweep(scales, seeds, with_bound=not ctx.quick,
+                                          bound_seeds=seeds[:2], minimax=False)
+        preview = sk.preview_study(seeds=seeds)
+        # when were the worst case's misses decided? (about 1 min)
+        committed = sk.committed_study("worst-case",
+                                       ("mpc",) if ctx.quick else ("mpc", "lqr-ff"),
+                                       seeds, leads)
+        lag = sk.lag_mismatch_sweep(lag_factors, lag_seeds)
+        # do the verdicts hold beyond the six seeds? MPC and lqr-ff on 50 (about 1 min)
+        dist = sk.seed_distribution(cases, dist_seeds, sample_size=len(seeds))
     ctx.config["station_keeping"] = {"seeds": list(seeds), "cases": list(cases),
                                      "distribution_seeds": list(dist_seeds),
                                      "bound_cases": list(bound_cases),
@@ -530,10 +531,10 @@ def physics_options_section(ctx: Context) -> Section:
 def receiver_section(ctx: Context) -> Section:
     """Beyond the paper: probe capture per drogue mode, contact impact, avoidance
     (studies.capture; docs/receiver.md). A reduced, paired run of the ``capture`` campaign."""
-    import matplotlib.pyplot as plt
     import numpy as np
 
     from ..capture import default_geometry
+    from ..figure_io import new_figure, tight_layout
     from ..plots.receiver import contact_response
     from ..studies import capture as cs
 
@@ -589,7 +590,7 @@ def receiver_section(ctx: Context) -> Section:
                                           "avoid_time_s")},
          "off": {k: fo.get(k) for k in ("min_probe_rim_distance_m", "rim_clearance_m",
                                         "closure_mps")}}))
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, axes = new_figure(1, 2, figsize=(10, 3.6))
     for k, turb in enumerate(cs.TURBULENCE):
         for m in cs.MODES:
             x = np.sort(cs.miss_distances(st, m, turb))
@@ -602,9 +603,9 @@ def receiver_section(ctx: Context) -> Section:
         axes[k].grid(True)
     axes[0].set_ylabel("fraction of runs")
     axes[0].legend(fontsize=8)
-    fig.tight_layout()
+    tight_layout(fig)
     fig2 = contact_response(con["result"])
-    fig3, ax3 = plt.subplots(figsize=(8, 3.2))
+    fig3, ax3 = new_figure(figsize=(8, 3.2))
     for mode, lab in (("avoid", "avoidance"), ("off", "station keeping only")):
         r = fc[mode]["result"]
         ax3.plot(r.t_s, r["probe_rim_distance_m"], label=lab)

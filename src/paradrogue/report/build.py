@@ -5,14 +5,22 @@ the order the page shows them. ``ctx.quick`` asks for a reduced run (for the tes
 
 The studies' independent pieces run on the local process pool (``workers`` processes,
 default one per CPU) or on the Dask scheduler at ``scheduler`` (``studies.pool``); the
-results are those of a serial run. Each section's result is kept in the study cache
-(``report.cache``) and read from it by a rerun with nothing changed (``use_cache``).
+results are those of a serial run. With a pool, up to :data:`SECTION_THREADS` sections run
+side by side in threads of this process, so that one section's own work here (trims,
+figures, a single bound) overlaps another's pooled pieces; the pool serves one map at a
+time. Each section gets its own :class:`Context` (its seeds are its own defaults, as in a
+serial run), and the sections' seeds and configurations are merged in page order. Each
+section's result is kept in the study cache (``report.cache``) and read from it by a rerun
+with nothing changed (``use_cache``).
 """
 
 from __future__ import annotations
 
+import concurrent.futures as _cf
+import contextvars
 import datetime as _dt
 import os
+import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -22,6 +30,9 @@ from .. import __version__
 from .. import progress as _progress
 from .context import Context, SectionBuilder, figure_png, make_figure  # noqa: F401
 from .model import ReportData, Section
+
+SECTION_THREADS = 3
+"""Sections in flight at once when the studies run on a pool (module docstring)."""
 
 
 def section_builders() -> list[tuple[str, str, SectionBuilder]]:
@@ -55,12 +66,15 @@ def study_executor(workers: int | None = None, scheduler: str | None = None
             ex.close()
 
 
-def _run_section(ctx: Context, key: str, title: str, fn: SectionBuilder,
-                 use_cache: bool) -> Section:
-    """One section, from the cache when it holds it (``use_cache``), else computed (and
-    stored); the section's seeds and configuration are put into ``ctx`` either way."""
+def _run_section(quick: bool, key: str, title: str, fn: SectionBuilder,
+                 use_cache: bool) -> tuple[Section, Context]:
+    """One section in its own :class:`Context`, from the cache when it holds it
+    (``use_cache``), else computed (and stored); returns the section and its context (the
+    seeds and configuration it recorded). ``sec.seconds``: its wall time."""
     from . import cache
 
+    t0 = time.perf_counter()
+    ctx = Context(quick=quick)
     inputs = {"seeds": dict(ctx.seeds)}
     if use_cache:
         hit = cache.load(key, ctx.quick, inputs)
@@ -69,45 +83,86 @@ def _run_section(ctx: Context, key: str, title: str, fn: SectionBuilder,
             ctx.seeds.update(seeds)
             ctx.config.update(config)
             sec.from_cache = True
-            return sec
-    seeds0, config0 = dict(ctx.seeds), dict(ctx.config)
-    t0 = time.perf_counter()
+            sec.seconds = time.perf_counter() - t0
+            return sec, ctx
     sec = fn(ctx)
     sec.key, sec.title = key, title
     sec.compute_seconds = time.perf_counter() - t0
     if use_cache:
-        cache.store(key, ctx.quick, (sec, {k: v for k, v in ctx.seeds.items()
-                                           if k not in seeds0},
-                                     {k: v for k, v in ctx.config.items()
-                                      if k not in config0 or config0[k] is not v}), inputs)
-    return sec
+        cache.store(key, ctx.quick, (sec, dict(ctx.seeds), dict(ctx.config)), inputs)
+    sec.seconds = time.perf_counter() - t0
+    return sec, ctx
+
+
+def _sections_side_by_side(builders: list[tuple[str, str, SectionBuilder]], quick: bool,
+                           use_cache: bool, on_done: Callable[[int, str], None]
+                           ) -> list[tuple[Section, Context]]:
+    """Every section, up to :data:`SECTION_THREADS` at once in threads (each in a copy of
+    this thread's context: the executor and the progress sink), in page order of their
+    results. A failure calls the others off (``studies.pool.Cancelled`` at their next pooled
+    call) and is raised once they stopped. ``on_done(i, title)`` after the i-th finished."""
+    from ..studies import pool
+
+    cancel = threading.Event()
+
+    def one(key: str, title: str, fn: SectionBuilder) -> tuple[Section, Context]:
+        with pool.using(pool.installed(), cancel):
+            return _run_section(quick, key, title, fn, use_cache)
+
+    out: list[tuple[Section, Context] | None] = [None] * len(builders)
+    with _cf.ThreadPoolExecutor(SECTION_THREADS, thread_name_prefix="report-section") as tp:
+        futs = {tp.submit(contextvars.copy_context().run, one, *b): i
+                for i, b in enumerate(builders)}
+        try:
+            for n_done, f in enumerate(_cf.as_completed(futs), 1):
+                i = futs[f]
+                out[i] = f.result()
+                on_done(n_done, builders[i][1])
+        except BaseException:
+            cancel.set()
+            for f in futs:
+                f.cancel()
+            raise
+    return [o for o in out if o is not None]
 
 
 def build_report(quick: bool = False,
                  progress: Callable[[str, int, int], None] | None = None,
                  only: list[str] | None = None, workers: int | None = None,
                  scheduler: str | None = None, use_cache: bool = True) -> ReportData:
-    """Run the studies and return the report data. ``progress(title, i, n)`` is called before
-    each section (and the section count is reported to ``paradrogue.progress`` under
-    ``"report sections"``). ``workers`` / ``scheduler``: where the studies' pieces run
-    (:func:`study_executor`); ``use_cache``: read and write the study cache."""
+    """Run the studies and return the report data. ``progress(title, i, n)`` is called as
+    the sections go (``i`` of ``n`` finished, ``title`` the last to finish; the count is
+    reported to ``paradrogue.progress`` under ``"report sections"``). ``workers`` /
+    ``scheduler``: where the studies' pieces run (:func:`study_executor`; with a pool the
+    sections run side by side, module docstring); ``use_cache``: read and write the study
+    cache."""
     import matplotlib
 
     matplotlib.use("Agg")
-    ctx = Context(quick=quick)
     builders = [b for b in section_builders() if only is None or b[0] in only]
-    out: list[Section] = []
-    with study_executor(workers, scheduler):
-        for i, (key, title, fn) in enumerate(builders):
-            if progress is not None:
-                progress(title, i, len(builders))
-            _progress.report("report sections", i, len(builders))
-            t0 = time.perf_counter()
-            sec = _run_section(ctx, key, title, fn, use_cache)
-            sec.seconds = time.perf_counter() - t0
-            out.append(sec)
-    if progress is not None:
-        progress("done", len(builders), len(builders))
-    _progress.report("report sections", len(builders), len(builders))
+    n = len(builders)
+
+    def tell(title: str, i: int) -> None:
+        if progress is not None:
+            progress(title, i, n)
+        _progress.report("report sections", i, n)
+
+    done: list[tuple[Section, Context]] = []
+    with study_executor(workers, scheduler) as ex:
+        if ex is None or n < 2:
+            for i, (key, title, fn) in enumerate(builders):
+                tell(title, i)
+                done.append(_run_section(quick, key, title, fn, use_cache))
+        else:
+            tell("starting", 0)
+            done = _sections_side_by_side(builders, quick, use_cache,
+                                          lambda i, title: tell(title, i))
+    tell("done", n)
+    seeds: dict[str, int] = {}
+    config: dict[str, Any] = {}
+    for _, c in done:  # page order: the serial run's
+        for k, v in c.seeds.items():
+            seeds.setdefault(k, v)
+        config.update(c.config)
     now = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M:%S UTC")
-    return ReportData(__version__, now, quick, dict(ctx.seeds), dict(ctx.config), out)
+    return ReportData(__version__, now, quick, seeds, config, [sec for sec, _ in done])

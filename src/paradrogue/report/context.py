@@ -25,11 +25,11 @@ class Context:
 
 def figure_png(fig: Any, dpi: int = 110) -> bytes:
     """Render a matplotlib figure to PNG bytes and close it."""
-    import matplotlib.pyplot as plt
+    from ..figure_io import close_figure, render
 
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
+    render(fig, buf, format="png", dpi=dpi, bbox_inches="tight")
+    close_figure(fig)
     return buf.getvalue()
 
 

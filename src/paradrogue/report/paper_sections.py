@@ -16,10 +16,9 @@ def _struts(n: int) -> str:
 
 def aero_section(ctx: Context) -> Section:
     """Tables 2-5 and the trim the linear model gives (moment-unit evidence)."""
-    import matplotlib.pyplot as plt
-
     from ..aero.linear import LinearAero, trim_alpha_deg_estimate
     from ..atmosphere import flight_condition
+    from ..figure_io import new_figure
     from ..mass import drogue_mass_properties
     from ..units import LBF_N
 
@@ -47,7 +46,7 @@ def aero_section(ctx: Context) -> Section:
               bool(abs(alpha_trim - paper.ALPHA0_DEG) <= 1.0), {"alpha_trim_deg": alpha_trim}),
     ]
     holes = paper.TABLE1_HOLES
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, axes = new_figure(1, 2, figsize=(10, 3.6))
     for j, lab in ((0, "u1 (starboard)"), (1, "u2 (top)"), (3, "u4 (bottom)")):
         cy, cl = [], []
         for ang in paper.TABLE1_SEPARATION_DEG:

@@ -7,12 +7,18 @@ study returns what the serial one does.
 
 ``fn`` must be a module-level function (the workers import it by name). A call that raises
 in a worker raises :class:`paradrogue.errors.ParadrogueError` here, naming the call.
+
+Several threads may share one installed executor (the report's sections run side by side):
+one map holds it at a time (a lock), the others wait for it, and a map of a thread whose
+work was called off (the ``cancel`` event of :func:`using`) stops at its next call or row
+with :class:`Cancelled`.
 """
 
 from __future__ import annotations
 
 import base64
 import pickle
+import threading
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from contextvars import ContextVar
@@ -23,17 +29,46 @@ from ..errors import ParadrogueError
 
 RUNNER = "paradrogue.studies.pool:call_task"
 _EXECUTOR: ContextVar[Any] = ContextVar("paradrogue_study_executor", default=None)
+_CANCEL: ContextVar[threading.Event | None] = ContextVar("paradrogue_study_cancel",
+                                                          default=None)
+# one map at a time on an executor shared by threads (the executors are not re-entrant)
+_EXECUTOR_LOCK = threading.Lock()
+
+
+class Cancelled(ParadrogueError):
+    """The work of this thread was called off (another section failed, or an interrupt)."""
 
 
 @contextmanager
-def using(executor: Any) -> Iterator[None]:
+def using(executor: Any, cancel: threading.Event | None = None) -> Iterator[None]:
     """Run the :func:`map_calls` of the block on ``executor`` (a campaign ``Executor``; None:
-    serially in this process)."""
+    serially in this process). ``cancel``: when set, the block's maps stop at their next call
+    or row (:class:`Cancelled`)."""
     token = _EXECUTOR.set(executor)
+    ctoken = _CANCEL.set(cancel if cancel is not None else _CANCEL.get())
     try:
         yield
     finally:
+        _CANCEL.reset(ctoken)
         _EXECUTOR.reset(token)
+
+
+def _check_cancelled() -> None:
+    ev = _CANCEL.get()
+    if ev is not None and ev.is_set():
+        raise Cancelled("called off")
+
+
+@contextmanager
+def holding_executor() -> Iterator[None]:
+    """Hold the shared executor for one map (or one campaign run on it), waiting for another
+    thread's to finish (and stopping the wait if this thread's work is called off)."""
+    while not _EXECUTOR_LOCK.acquire(timeout=0.2):
+        _check_cancelled()
+    try:
+        yield
+    finally:
+        _EXECUTOR_LOCK.release()
 
 
 def installed() -> Any:
@@ -81,6 +116,7 @@ def run_calls(pairs: Sequence[tuple[Callable, Sequence[Any]]], label: str | None
     if ex is None or len(pairs) < 2 or getattr(ex, "n_workers", 1) < 2:
         out = []
         for k, (fn, a) in enumerate(pairs):
+            _check_cancelled()
             out.append(fn(*a))
             progress.report(name, k + 1, len(pairs))
         return out
@@ -92,14 +128,17 @@ def run_calls(pairs: Sequence[tuple[Callable, Sequence[Any]]], label: str | None
     res: list[Any] = [None] * len(pairs)
     done = 0
     progress.report(name, 0, len(pairs))
-    for row in ex.run(RUNNER, {}, tasks, batch_size=1):
-        i = int(row["run_id"])
-        if row["status"] != "ok":
-            raise ParadrogueError(f"{refs[i]}{pairs[i][1]!r} failed in a worker: "
-                                  f"{row['error_type']}: {row['error']}")
-        res[i] = pickle.loads(base64.b64decode(row["metric_result"]))
-        done += 1
-        progress.report(name, done, len(pairs))
+    with holding_executor():
+        _check_cancelled()
+        for row in ex.run(RUNNER, {}, tasks, batch_size=1):
+            _check_cancelled()
+            i = int(row["run_id"])
+            if row["status"] != "ok":
+                raise ParadrogueError(f"{refs[i]}{pairs[i][1]!r} failed in a worker: "
+                                      f"{row['error_type']}: {row['error']}")
+            res[i] = pickle.loads(base64.b64decode(row["metric_result"]))
+            done += 1
+            progress.report(name, done, len(pairs))
     return res
 
 
@@ -109,4 +148,5 @@ def map_calls(fn: Callable, calls: Sequence[Sequence[Any]], label: str | None = 
     return run_calls([(fn, a) for a in calls], label or fn.__name__, workers)
 
 
-__all__ = ["map_calls", "run_calls", "using", "installed", "workers", "call_task", "RUNNER"]
+__all__ = ["map_calls", "run_calls", "using", "installed", "workers", "call_task", "RUNNER",
+           "Cancelled", "holding_executor"]

@@ -99,7 +99,7 @@ def run_study(campaign: str | Path, n_runs: int, out_dir: str | Path, workers: i
     works)."""
     from ..campaign import LocalPoolExecutor, prepare_file, run_campaign
     from ..campaign.runner import stored_rows
-    from .pool import installed
+    from .pool import holding_executor, installed
 
     path = Path(campaign)
     if not path.exists():   # a FIFO or a device: refused, named, by the read
@@ -107,7 +107,8 @@ def run_study(campaign: str | Path, n_runs: int, out_dir: str | Path, workers: i
     prepared = prepare_file(path)
     shared = installed() if workers is None else None
     if shared is not None:
-        run_campaign(prepared, out_dir, int(n_runs), shared, resume=resume)
+        with holding_executor():
+            run_campaign(prepared, out_dir, int(n_runs), shared, resume=resume)
     else:
         with LocalPoolExecutor(workers) as ex:
             run_campaign(prepared, out_dir, int(n_runs), ex, resume=resume)

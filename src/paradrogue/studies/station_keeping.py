@@ -20,13 +20,17 @@ do better, so the gap to it is what better control could still buy.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from contextvars import ContextVar
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from ..campaign.summary import wilson_interval
 from ..errors import InputError
+from ..memo import BoundedCache
 from ..metrics import HOLD_TOLERANCE_M
 
 CASES: dict[str, tuple[str, float | None]] = {
@@ -118,13 +122,12 @@ def controller_runs(case: str, seeds: Sequence[int] = SEEDS,
                     ) -> dict[str, list[dict[str, Any]]]:
     """Per design family, the per-seed metrics of ``case`` (the runs on the executor of
     ``studies.pool``, when one is installed)."""
-    from .pool import map_calls
 
     _check_families(case, families)
     if progress is not None:
         progress(f"{case} {', '.join(families)}")
     calls = [(case, fam, float(turbulence_scale), int(s)) for fam in families for s in seeds]
-    runs = iter(map_calls(_design_run, calls, f"{case} runs"))
+    runs = iter(design_runs(calls, f"{case} runs"))
     return {fam: [next(runs) for _ in seeds] for fam in families}
 
 
@@ -141,6 +144,55 @@ def _design_run(case: str, family: str, turbulence_scale: float, seed: int,
     return run_metrics(case_with_design(case, family, turbulence_scale), seed, overrides)
 
 
+# the metrics of the design runs made so far within :func:`shared_runs`: the studies of a
+# report ask for many of the same runs (the table's seeds again in the seed distribution,
+# the unit scale of the turbulence sweep); a run is a pure function of its arguments
+_RUNS: ContextVar[BoundedCache | None] = ContextVar("paradrogue_shared_runs", default=None)
+
+
+@contextmanager
+def shared_runs() -> Iterator[None]:
+    """Within the block, :func:`design_runs` makes each run once (the studies of one report
+    section share them); outside, every call runs."""
+    token = _RUNS.set(BoundedCache(4096))
+    try:
+        yield
+    finally:
+        _RUNS.reset(token)
+
+
+def _run_key(call: Sequence[Any]) -> tuple:
+    case, family, scale, seed, *rest = call
+    over = rest[0] if rest else None
+    return (str(case), str(family), float(scale), int(seed),
+            None if not over else tuple(sorted((str(k), repr(v)) for k, v in over.items())))
+
+
+def design_runs(calls: Sequence[Sequence[Any]], label: str | None = None,
+                extra: Sequence[tuple[Callable, Sequence[Any]]] = ()) -> list[Any]:
+    """``[_design_run(*c) for c in calls]`` in one ``studies.pool`` map, after the ``extra``
+    calls (whose results come first). Within :func:`shared_runs` each run is made once (a
+    repeated one is a copy of the first one's metrics, ``wall_time_s`` included)."""
+    from .pool import run_calls
+
+    memo = _RUNS.get()
+    if memo is None:
+        return run_calls(list(extra) + [(_design_run, tuple(c)) for c in calls],
+                         label or "design runs")
+    keys = [_run_key(c) for c in calls]
+    missing = list(dict.fromkeys(k for k in keys if memo.get(k) is None))
+    first = {k: c for k, c in zip(keys, calls, strict=True)}
+    res = run_calls(list(extra) + [(_design_run, tuple(first[k])) for k in missing],
+                    label or "design runs")
+    got = dict(zip(missing, res[len(extra):], strict=True))
+    for k, m in got.items():
+        memo.put(k, m)
+    for k in keys:
+        if k not in got:
+            got[k] = memo.get(k)
+    return list(res[:len(extra)]) + [dict(got[k]) for k in keys]
+
+
 def _bound_one(case: str, seed: int, turbulence_scale: float, minimax: bool
                ) -> dict[str, Any]:
     from .bound import bound_summary
@@ -153,14 +205,70 @@ def _bound_one(case: str, seed: int, turbulence_scale: float, minimax: bool
     return b
 
 
-_BOUNDS: dict[tuple[str, int, float, bool], dict[str, Any]] = {}
+BoundKey = tuple[str, int, float, bool]  # (case, seed, turbulence scale, minimax)
+_BOUNDS: dict[BoundKey, dict[str, Any]] = {}
+_BOUNDS_BUSY: set[BoundKey] = set()  # being computed by some thread of this process
+_BOUNDS_COND = threading.Condition()
+
+
+def _stored(key: BoundKey) -> dict[str, Any] | None:
+    """The stored bound answering ``key`` (a minimax solution also answers a QP-only
+    request), else None."""
+    hit = _BOUNDS.get(key)
+    return hit if hit is not None else _BOUNDS.get((*key[:3], True))
 
 
 def _have_bound(case: str, seed: int, turbulence_scale: float, minimax: bool) -> bool:
     """Whether :data:`_BOUNDS` answers the request (a minimax solution also answers a
     QP-only one)."""
-    return (case, seed, turbulence_scale, minimax) in _BOUNDS or \
-        (case, seed, turbulence_scale, True) in _BOUNDS
+    return _stored((case, seed, turbulence_scale, minimax)) is not None
+
+
+def _claim_bounds(keys: Sequence[BoundKey]) -> list[BoundKey]:
+    """The ``keys`` this caller is to compute: neither stored nor being computed by another
+    thread (the report's sections run side by side and share the bounds); they are marked
+    busy until :func:`_store_bounds` releases them."""
+    with _BOUNDS_COND:
+        mine = []
+        for k in dict.fromkeys(keys):
+            if _stored(k) is None and k not in _BOUNDS_BUSY and \
+                    (*k[:3], True) not in _BOUNDS_BUSY:
+                mine.append(k)
+        _BOUNDS_BUSY.update(mine)
+        return mine
+
+
+def _store_bounds(claimed: Sequence[BoundKey], values: Sequence[dict[str, Any]]) -> None:
+    """Store the computed ``values`` of the first keys of ``claimed`` and release every
+    claim (the rest failed: a waiting thread computes them itself)."""
+    with _BOUNDS_COND:
+        for k, v in zip(claimed, values, strict=False):
+            _BOUNDS[k] = v
+        _BOUNDS_BUSY.difference_update(claimed)
+        _BOUNDS_COND.notify_all()
+
+
+def _bound_of(key: BoundKey) -> dict[str, Any]:
+    """The bound of ``key``: stored, or waited for while another thread computes it, or
+    (that thread failed) computed here."""
+    from .pool import _check_cancelled
+
+    with _BOUNDS_COND:
+        while _stored(key) is None and (key in _BOUNDS_BUSY or
+                                        (*key[:3], True) in _BOUNDS_BUSY):
+            _BOUNDS_COND.wait(0.2)
+            _check_cancelled()
+        hit = _stored(key)
+    if hit is not None:
+        return hit
+    mine = _claim_bounds([key])
+    values: list[dict[str, Any]] = []
+    try:
+        if mine:
+            values.append(_bound_one(*key))
+    finally:
+        _store_bounds(mine, values)
+    return _bound_of(key)
 
 
 def bound_runs(case: str, seeds: Sequence[int] = SEEDS, turbulence_scale: float = 1.0,
@@ -169,25 +277,22 @@ def bound_runs(case: str, seeds: Sequence[int] = SEEDS, turbulence_scale: float 
     """The clairvoyant bound of ``case`` per seed (studies.bound; both variants, or the QP
     only with ``minimax = False``), computed in ``workers`` processes (default: one per CPU,
     at most one per seed) and kept for the rest of this process (the report's sections share
-    them)."""
+    them; a bound another thread is computing is waited for, not computed twice)."""
     import os
 
     from .pool import map_calls
 
-    def key(s):
-        return (case, int(s), float(turbulence_scale), bool(minimax))
-
-    todo = [s for s in seeds if not _have_bound(case, int(s), float(turbulence_scale),
-                                                 bool(minimax))]
-    if progress is not None and todo:
-        progress(f"{case} bound, seeds {', '.join(str(s) for s in todo)}")
-    res = map_calls(_bound_one, [(case, int(s), float(turbulence_scale), bool(minimax))
-                                 for s in todo], f"{case} bound",
-                    workers=min(len(todo), workers or os.cpu_count() or 1))
-    for s, b in zip(todo, res, strict=True):
-        _BOUNDS[key(s)] = b
-    return [_BOUNDS[key(s)] if key(s) in _BOUNDS else
-            _BOUNDS[(case, int(s), float(turbulence_scale), True)] for s in seeds]
+    keys = [(case, int(s), float(turbulence_scale), bool(minimax)) for s in seeds]
+    todo = _claim_bounds(keys)
+    res: list[dict[str, Any]] = []
+    try:
+        if progress is not None and todo:
+            progress(f"{case} bound, seeds {', '.join(str(k[1]) for k in todo)}")
+        res = map_calls(_bound_one, todo, f"{case} bound",
+                        workers=min(len(todo), workers or os.cpu_count() or 1))
+    finally:
+        _store_bounds(todo, res)
+    return [_bound_of(k) for k in keys]
 
 
 def summarise(runs: Sequence[dict[str, Any]]) -> dict[str, Any]:
@@ -236,7 +341,6 @@ def station_keeping_table(seeds: Sequence[int] = SEEDS, cases: Sequence[str] = t
     ``bound_cases`` (default: all): the cases that get the bound when ``with_bound``. Every
     closed-loop run and bound of the table is one call of a single ``studies.pool`` map
     (the bounds first: the longest)."""
-    from .pool import run_calls
 
     def with_b(case):
         return with_bound and (bound_cases is None or case in bound_cases)
@@ -246,16 +350,17 @@ def station_keeping_table(seeds: Sequence[int] = SEEDS, cases: Sequence[str] = t
 
     for case in cases:
         _check_families(case, families)
-    todo = [(case, int(s)) for case in cases if with_b(case) for s in seeds
-            if not _have_bound(case, int(s), 1.0, mm_of(case))]
+    todo = _claim_bounds([(case, int(s), 1.0, mm_of(case)) for case in cases if with_b(case)
+                          for s in seeds])
     if progress is not None:
         progress(f"{', '.join(cases)}: runs and bounds")
-    calls = [(_bound_one, (case, s, 1.0, mm_of(case))) for case, s in todo] + \
-        [(_design_run, (case, fam, 1.0, int(s))) for case in cases for fam in families
-         for s in seeds]
-    res = run_calls(calls, "station keeping runs and bounds")
-    for (case, s), b in zip(todo, res, strict=False):
-        _BOUNDS[(case, s, 1.0, mm_of(case))] = b
+    calls = [(case, fam, 1.0, int(s)) for case in cases for fam in families for s in seeds]
+    res: list[Any] = []
+    try:
+        res = design_runs(calls, "station keeping runs and bounds",
+                          extra=[(_bound_one, k) for k in todo])
+    finally:
+        _store_bounds(todo, res[:len(todo)])
     done = iter(res[len(todo):])
     all_runs = {case: {fam: [next(done) for _ in seeds] for fam in families} for case in cases}
     rows = []
@@ -470,14 +575,12 @@ def lag_mismatch_sweep(factors: Sequence[float] = (0.5, 0.75, 1.0, 1.25, 1.5),
     """The plant's actuator lag ``factor`` x the design's (the paper leaves robustness to its
     lag assumption to future work): per design and factor, P(hold 5 cm after 5 s) with the
     Wilson interval and the median max error after 5 s with a bootstrap interval."""
-    from .pool import map_calls
 
     _check_families(case, families)
     rows = []
-    res = iter(map_calls(_design_run, [(case, fam, 1.0, int(s),
-                                        {"actuator_tau_mismatch": float(f)})
-                                       for fam in families for f in factors for s in seeds],
-                         f"{case} lag mismatch runs"))
+    res = iter(design_runs([(case, fam, 1.0, int(s), {"actuator_tau_mismatch": float(f)})
+                            for fam in families for f in factors for s in seeds],
+                           f"{case} lag mismatch runs"))
     for fam in families:
         for f in factors:
             if progress is not None:
@@ -532,4 +635,5 @@ __all__ = ["CASES", "TARGETS", "PAPER_CLAIMS", "DESIGN_FAMILIES", "SEEDS", "case
            "design_name", "case_with_design", "run_metrics", "controller_runs", "bound_runs",
            "summarise", "verdict", "station_keeping_table", "turbulence_scale_sweep",
            "preview_study", "wilson_interval", "median_interval", "lag_mismatch_sweep",
-           "seed_distribution", "committed_error", "committed_study"]
+           "seed_distribution", "committed_error", "committed_study", "design_runs",
+           "shared_runs"]
