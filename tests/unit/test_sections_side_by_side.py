@@ -195,3 +195,29 @@ def test_a_bound_whose_computing_thread_failed_is_computed_by_the_waiter(
     a.join()
     assert isinstance(out["first"], ParadrogueError)
     assert out["second"] == [{"seed": 3}] and calls == [3, 3]
+
+
+def test_a_single_call_takes_the_free_pool_else_runs_here() -> None:
+    """One call goes to the executor when no other map holds it (this process is left to
+    the other sections' work), and runs in this thread while another map holds it."""
+    ex = _OneMapAtATime()
+    with pool.using(ex):
+        assert pool.map_calls(sk.design_name, [("mpc", True)]) == ["mpc"]
+        assert ex.maps == 1
+        held, release = threading.Event(), threading.Event()
+
+        def hold() -> None:
+            with pool.holding_executor():
+                held.set()
+                release.wait(10.0)
+
+        t = threading.Thread(target=hold)
+        t.start()
+        held.wait(10.0)
+        try:
+            t0 = time.perf_counter()
+            assert pool.map_calls(sk.design_name, [("lqr-ff", True)]) == ["lqr-ff-lag"]
+            assert time.perf_counter() - t0 < 5.0 and ex.maps == 1  # not on the executor
+        finally:
+            release.set()
+            t.join()

@@ -33,6 +33,10 @@ from .model import ReportData, Section
 
 SECTION_THREADS = 3
 """Sections in flight at once when the studies run on a pool (module docstring)."""
+STARTED_FIRST = ("station_keeping", "robustness")
+"""The sections with the most pooled work, started first; the rest follow in page order
+beside them, so that the sections' own work in this process (trims, figures, a single
+bound) overlaps the pool's instead of being left for the end, when the pool would idle."""
 
 
 def section_builders() -> list[tuple[str, str, SectionBuilder]]:
@@ -98,9 +102,10 @@ def _sections_side_by_side(builders: list[tuple[str, str, SectionBuilder]], quic
                            use_cache: bool, on_done: Callable[[int, str], None]
                            ) -> list[tuple[Section, Context]]:
     """Every section, up to :data:`SECTION_THREADS` at once in threads (each in a copy of
-    this thread's context: the executor and the progress sink), in page order of their
-    results. A failure calls the others off (``studies.pool.Cancelled`` at their next pooled
-    call) and is raised once they stopped. ``on_done(i, title)`` after the i-th finished."""
+    this thread's context: the executor and the progress sink), :data:`STARTED_FIRST`
+    first; the results in page order. A failure calls the others off
+    (``studies.pool.Cancelled`` at their next pooled call) and is raised once they stopped.
+    ``on_done(i, title)`` after the i-th finished."""
     from ..studies import pool
 
     cancel = threading.Event()
@@ -110,9 +115,12 @@ def _sections_side_by_side(builders: list[tuple[str, str, SectionBuilder]], quic
             return _run_section(quick, key, title, fn, use_cache)
 
     out: list[tuple[Section, Context] | None] = [None] * len(builders)
+    first = {k: r for r, k in enumerate(STARTED_FIRST)}
+    order = sorted(range(len(builders)),
+                   key=lambda i: (first.get(builders[i][0], len(first)), i))
     with _cf.ThreadPoolExecutor(SECTION_THREADS, thread_name_prefix="report-section") as tp:
-        futs = {tp.submit(contextvars.copy_context().run, one, *b): i
-                for i, b in enumerate(builders)}
+        futs = {tp.submit(contextvars.copy_context().run, one, *builders[i]): i
+                for i in order}
         try:
             for n_done, f in enumerate(_cf.as_completed(futs), 1):
                 i = futs[f]

@@ -1,9 +1,9 @@
 """The studies' independent pieces (one closed-loop run, the bound of one seed, ...) on every
 core: :func:`map_calls` runs ``fn(*args)`` for each argument tuple on the executor installed
 with :func:`using` (the campaign executors: the local process pool, or Dask when a scheduler
-is given), in this process when none is installed or there is a single call. Results come
-back in argument order and are the very objects the call returned (pickled), so a pooled
-study returns what the serial one does.
+is given), in this process when none is installed, or for a single call while another
+thread's map holds the executor. Results come back in argument order and are the very
+objects the call returned (pickled), so a pooled study returns what the serial one does.
 
 ``fn`` must be a module-level function (the workers import it by name). A call that raises
 in a worker raises :class:`paradrogue.errors.ParadrogueError` here, naming the call.
@@ -101,9 +101,10 @@ def call_task(scenario_spec: dict, overrides: dict, seed: int) -> dict[str, str]
 
 def run_calls(pairs: Sequence[tuple[Callable, Sequence[Any]]], label: str | None = None,
               workers: int | None = None) -> list[Any]:
-    """``[fn(*args) for fn, args in pairs]``, on the installed executor when there is one and
-    more than one call (module docstring); with none installed, ``workers`` > 1 runs them on
-    a local pool of that many processes started for this call. ``label``: progress is
+    """``[fn(*args) for fn, args in pairs]``, on the installed executor when there is one
+    (a single call only while no other thread's map holds it; module docstring); with none
+    installed, ``workers`` > 1 runs them on a local pool of that many processes started for
+    this call. ``label``: progress is
     reported under it, one unit per finished call."""
     pairs = [(fn, tuple(a)) for fn, a in pairs]
     name = label or "study runs"
@@ -113,6 +114,14 @@ def run_calls(pairs: Sequence[tuple[Callable, Sequence[Any]]], label: str | None
 
         with LocalPoolExecutor(min(int(workers), len(pairs))) as own, using(own):
             return run_calls(pairs, label)
+    if ex is not None and len(pairs) == 1 and getattr(ex, "n_workers", 1) >= 2 and \
+            _EXECUTOR_LOCK.acquire(blocking=False):
+        # a single call goes to the pool when no other thread's map holds it: this thread
+        # (the report's main process) is left to the other sections' work meanwhile
+        try:
+            return _on_executor(ex, pairs, name)
+        finally:
+            _EXECUTOR_LOCK.release()
     if ex is None or len(pairs) < 2 or getattr(ex, "n_workers", 1) < 2:
         out = []
         for k, (fn, a) in enumerate(pairs):
@@ -120,6 +129,12 @@ def run_calls(pairs: Sequence[tuple[Callable, Sequence[Any]]], label: str | None
             out.append(fn(*a))
             progress.report(name, k + 1, len(pairs))
         return out
+    with holding_executor():
+        return _on_executor(ex, pairs, name)
+
+
+def _on_executor(ex: Any, pairs: list[tuple[Callable, tuple]], name: str) -> list[Any]:
+    """The calls on ``ex``, whose lock the caller holds."""
     from ..campaign.executors import RunTask
 
     refs = [_ref(fn) for fn, _ in pairs]
@@ -128,17 +143,16 @@ def run_calls(pairs: Sequence[tuple[Callable, Sequence[Any]]], label: str | None
     res: list[Any] = [None] * len(pairs)
     done = 0
     progress.report(name, 0, len(pairs))
-    with holding_executor():
+    _check_cancelled()
+    for row in ex.run(RUNNER, {}, tasks, batch_size=1):
         _check_cancelled()
-        for row in ex.run(RUNNER, {}, tasks, batch_size=1):
-            _check_cancelled()
-            i = int(row["run_id"])
-            if row["status"] != "ok":
-                raise ParadrogueError(f"{refs[i]}{pairs[i][1]!r} failed in a worker: "
-                                      f"{row['error_type']}: {row['error']}")
-            res[i] = pickle.loads(base64.b64decode(row["metric_result"]))
-            done += 1
-            progress.report(name, done, len(pairs))
+        i = int(row["run_id"])
+        if row["status"] != "ok":
+            raise ParadrogueError(f"{refs[i]}{pairs[i][1]!r} failed in a worker: "
+                                  f"{row['error_type']}: {row['error']}")
+        res[i] = pickle.loads(base64.b64decode(row["metric_result"]))
+        done += 1
+        progress.report(name, done, len(pairs))
     return res
 
 
