@@ -553,13 +553,17 @@ class MpcController:
         mag = np.minimum(np.abs(move), R * T)
         lead = mag / g
         big = mag > tau * R * g
-        if np.any(big):
-            lo, hi = np.zeros(4), np.full(4, T)
+        # the bisection per rate-limited strut, in scalar arithmetic: the same operations
+        # (and libm's expm1) as on arrays, at a tenth of numpy's per-call cost
+        for j in np.flatnonzero(big):
+            mj, lo, hi = float(mag[j]), 0.0, T
             for _ in range(40):
                 t1 = 0.5 * (lo + hi)
-                f = R * t1 + tau * R * (-np.expm1(-(T - t1) / tau))
-                lo, hi = np.where(f < mag, t1, lo), np.where(f < mag, hi, t1)
-            lead = np.where(big, R * (0.5 * (lo + hi) + tau), lead)
+                if R * t1 + tau * R * (-math.expm1(-(T - t1) / tau)) < mj:
+                    lo = t1
+                else:
+                    hi = t1
+            lead[j] = R * (0.5 * (lo + hi) + tau)
         return np.clip(a + np.sign(move) * lead, self._travel[0], self._travel[1])
 
     @staticmethod
