@@ -4,6 +4,7 @@ time, and a bound asked for by two sections at once is computed once."""
 
 from __future__ import annotations
 
+import contextvars
 import threading
 import time
 from pathlib import Path
@@ -221,3 +222,28 @@ def test_a_single_call_takes_the_free_pool_else_runs_here() -> None:
         finally:
             release.set()
             t.join()
+
+
+def test_the_bars_of_a_finished_section_go(capsys: pytest.CaptureFixture) -> None:
+    """On a terminal each section's studies have their own bars, reported from the
+    section's thread; a bar that never completes (an "at most" count) goes with its
+    section, the bars of a section still running stay."""
+    from paradrogue import progress
+    from paradrogue.cli.report_cmd import report_progress
+
+    with report_progress(True) as on_section:
+        on_section("starting", 0, 2)
+
+        def section() -> None:
+            progress.report("iterations of a finished study (at most)", 2, 20)
+            progress.report(build.SECTION_FINISHED, 1, 1)
+
+        # as the report runs its sections: in a copy of this thread's context (the sink)
+        t = threading.Thread(target=contextvars.copy_context().run, args=(section,))
+        t.start()
+        t.join()
+        progress.report("runs of a running study", 1, 5)
+        on_section("one", 1, 2)
+    last = capsys.readouterr().err.rsplit("\x1b[2K", 1)[-1]  # the final frame
+    assert "runs of a running study" in last
+    assert "finished study" not in last

@@ -19,7 +19,7 @@ REPORT_FILES = frozenset({"report.html", "results.json", "figures"})  # what --o
 @click.command("report")
 @click.option("--out", "out_dir", default="report", show_default=True,
               type=OutPath(file_okay=False), help="Output directory.")
-@click.option("--quick", is_flag=True, help="Reduced studies (about a minute).")
+@click.option("--quick", is_flag=True, help="Reduced studies (about half a minute on 2 cores).")
 @click.option("--progress/--no-progress", "show_progress", default=None,
               help="Progress bars with ETAs on stderr [default: when stderr is a terminal].")
 @click.option("--no-cache", "no_cache", is_flag=True,
@@ -80,6 +80,7 @@ def report_progress(show_progress: bool | None) -> Iterator[Callable[[str, int, 
     from rich.console import Console
 
     from .. import progress as _progress
+    from ..report.build import SECTION_FINISHED
     from .common import progress_wanted
 
     if not progress_wanted(show_progress):
@@ -91,24 +92,37 @@ def report_progress(show_progress: bool | None) -> Iterator[Callable[[str, int, 
                        rp.TimeRemainingColumn(),
                        console=Console(stderr=True, force_terminal=show_progress or None),
                        transient=False)
-    steps: dict[str, Any] = {}  # label -> its bar: the pieces of every section in flight
-    lock = threading.Lock()     # the sections report from their own threads
+    # (thread, label) -> its bar: the studies of every section in flight, each section
+    # reporting from its own thread; a section's bars go when it ends
+    steps: dict[tuple[int, str], Any] = {}
+    lock = threading.Lock()
     sections = bars.add_task("report", total=None)
+
+    def drop(keys: list[tuple[int, str]]) -> None:
+        for k in keys:
+            bars.remove_task(steps.pop(k))
 
     def on_section(title: str, i: int, n: int) -> None:
         what = "" if title in ("starting", "done") else f", last done: {title}"
         bars.update(sections, description=f"report [{i}/{n} sections{what}]", completed=i,
                     total=n)
+        if title == "done":
+            with lock:
+                drop(list(steps))
 
     def sink(label: str, done: float, total: float | None) -> None:
         if label == "report sections":
             return
+        me = threading.get_ident()
         with lock:
-            if label not in steps:
-                steps[label] = bars.add_task(f"  {label}", total=total)
-            bars.update(steps[label], completed=done, total=total)
+            if label == SECTION_FINISHED:
+                drop([k for k in steps if k[0] == me])
+                return
+            if (me, label) not in steps:
+                steps[(me, label)] = bars.add_task(f"  {label}", total=total)
+            bars.update(steps[(me, label)], completed=done, total=total)
             if total is not None and done >= total:
-                bars.remove_task(steps.pop(label))
+                drop([(me, label)])
 
     with bars, _progress.listening(sink):
         yield on_section

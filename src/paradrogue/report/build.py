@@ -39,6 +39,10 @@ beside them, so that the sections' own work in this process (trims, figures, a s
 bound) overlaps the pool's instead of being left for the end, when the pool would idle."""
 
 
+SECTION_FINISHED = "report section finished"
+"""Reported (``paradrogue.progress``) from a section's thread when the section ends."""
+
+
 def section_builders() -> list[tuple[str, str, SectionBuilder]]:
     """(key, title, builder) for every study, in page order."""
     from . import sections
@@ -112,7 +116,10 @@ def _sections_side_by_side(builders: list[tuple[str, str, SectionBuilder]], quic
 
     def one(key: str, title: str, fn: SectionBuilder) -> tuple[Section, Context]:
         with pool.using(pool.installed(), cancel):
-            return _run_section(quick, key, title, fn, use_cache)
+            try:
+                return _run_section(quick, key, title, fn, use_cache)
+            finally:  # from this thread: a listener may drop the section's bars
+                _progress.report(SECTION_FINISHED, 1, 1)
 
     out: list[tuple[Section, Context] | None] = [None] * len(builders)
     first = {k: r for r, k in enumerate(STARTED_FIRST)}
