@@ -53,7 +53,8 @@ def using(executor: Any, cancel: threading.Event | None = None) -> Iterator[None
         _EXECUTOR.reset(token)
 
 
-def _check_cancelled() -> None:
+def check_cancelled() -> None:
+    """Raise :class:`Cancelled` if this thread's work was called off (:func:`using`)."""
     ev = _CANCEL.get()
     if ev is not None and ev.is_set():
         raise Cancelled("called off")
@@ -64,7 +65,7 @@ def holding_executor() -> Iterator[None]:
     """Hold the shared executor for one map (or one campaign run on it), waiting for another
     thread's to finish (and stopping the wait if this thread's work is called off)."""
     while not _EXECUTOR_LOCK.acquire(timeout=0.2):
-        _check_cancelled()
+        check_cancelled()
     try:
         yield
     finally:
@@ -125,7 +126,7 @@ def run_calls(pairs: Sequence[tuple[Callable, Sequence[Any]]], label: str | None
     if ex is None or len(pairs) < 2 or getattr(ex, "n_workers", 1) < 2:
         out = []
         for k, (fn, a) in enumerate(pairs):
-            _check_cancelled()
+            check_cancelled()
             out.append(fn(*a))
             progress.report(name, k + 1, len(pairs))
         return out
@@ -143,9 +144,9 @@ def _on_executor(ex: Any, pairs: list[tuple[Callable, tuple]], name: str) -> lis
     res: list[Any] = [None] * len(pairs)
     done = 0
     progress.report(name, 0, len(pairs))
-    _check_cancelled()
+    check_cancelled()
     for row in ex.run(RUNNER, {}, tasks, batch_size=1):
-        _check_cancelled()
+        check_cancelled()
         i = int(row["run_id"])
         if row["status"] != "ok":
             raise ParadrogueError(f"{refs[i]}{pairs[i][1]!r} failed in a worker: "
@@ -163,4 +164,4 @@ def map_calls(fn: Callable, calls: Sequence[Sequence[Any]], label: str | None = 
 
 
 __all__ = ["map_calls", "run_calls", "using", "installed", "workers", "call_task", "RUNNER",
-           "Cancelled", "holding_executor"]
+           "Cancelled", "holding_executor", "check_cancelled"]

@@ -251,13 +251,13 @@ def _store_bounds(claimed: Sequence[BoundKey], values: Sequence[dict[str, Any]])
 def _bound_of(key: BoundKey) -> dict[str, Any]:
     """The bound of ``key``: stored, or waited for while another thread computes it, or
     (that thread failed) computed here."""
-    from .pool import _check_cancelled
+    from .pool import check_cancelled
 
     with _BOUNDS_COND:
         while _stored(key) is None and (key in _BOUNDS_BUSY or
                                         (*key[:3], True) in _BOUNDS_BUSY):
             _BOUNDS_COND.wait(0.2)
-            _check_cancelled()
+            check_cancelled()
         hit = _stored(key)
     if hit is not None:
         return hit
