@@ -42,9 +42,7 @@ class BoundedCache:
             return make()
         if hit is None:
             hit = make()
-            if len(self._d) >= self.maxsize:
-                self._d.clear()
-            self._d[key] = hit
+            self.put(key, hit)
         return hit
 
 

@@ -7,10 +7,10 @@ import json
 from pathlib import Path
 
 import pytest
+from report_results import comparable_results
 
 from paradrogue.report import cache
 from paradrogue.report.build import build_report
-from paradrogue.report.html import results_json
 
 
 @pytest.fixture
@@ -84,15 +84,8 @@ def test_rerun_reads_the_sections_back(own_cache: Path) -> None:
     assert [s.from_cache for s in again.sections] == [True, True]
     assert [s.from_cache for s in fresh.sections] == [False, False]
 
-    def strip(d):
-        d = results_json(d)
-        d.pop("created_utc")
-        for s in d["sections"].values():
-            for k in ("seconds", "from_cache", "compute_seconds"):
-                s.pop(k)
-        return d
-
-    assert strip(first) == strip(again) == strip(fresh)
+    assert comparable_results(first) == comparable_results(again) == \
+        comparable_results(fresh)
     assert [f.png for s in first.sections for f in s.figures] == \
         [f.png for s in again.sections for f in s.figures]
 

@@ -10,21 +10,12 @@ import time
 from pathlib import Path
 
 import pytest
+from report_results import comparable_results
 
 from paradrogue.errors import ParadrogueError
 from paradrogue.report import build
-from paradrogue.report.html import results_json
 from paradrogue.studies import pool
 from paradrogue.studies import station_keeping as sk
-
-
-def _strip(data) -> dict:
-    d = results_json(data)
-    d.pop("created_utc")
-    for s in d["sections"].values():
-        for k in ("seconds", "from_cache", "compute_seconds"):
-            s.pop(k)
-    return d
 
 
 def test_side_by_side_equals_one_at_a_time(tmp_path: Path,
@@ -38,7 +29,7 @@ def test_side_by_side_equals_one_at_a_time(tmp_path: Path,
     side = build.build_report(quick=True, only=only, workers=2, use_cache=False)
     assert [s.key for s in side.sections] == [k for k, _, _ in build.section_builders()
                                               if k in only]
-    assert _strip(side) == _strip(serial)
+    assert comparable_results(side) == comparable_results(serial)
     assert list(side.seeds) == list(serial.seeds)
 
 

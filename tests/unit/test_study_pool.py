@@ -61,6 +61,16 @@ def test_a_repeated_design_run_is_made_once(monkeypatch: pytest.MonkeyPatch) -> 
     made.clear()
     sk.design_runs([("c", "mpc", 1.0, 1), ("c", "mpc", 1.0, 1)])  # outside: every call runs
     assert len(made) == 2
+    # a cache that fills up while a call stores its runs still answers that call
+    from paradrogue.memo import BoundedCache
+
+    token = sk._RUNS.set(BoundedCache(1))
+    try:
+        sk.design_runs([("c", "mpc", 1.0, 1)])
+        got = sk.design_runs([("c", "mpc", 1.0, 1), ("c", "mpc", 1.0, 2)])
+    finally:
+        sk._RUNS.reset(token)
+    assert [m["seed"] for m in got] == [1, 2]
 
 
 def test_worker_failure_names_the_call() -> None:

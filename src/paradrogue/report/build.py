@@ -83,7 +83,7 @@ def _run_section(quick: bool, key: str, title: str, fn: SectionBuilder,
 
     t0 = time.perf_counter()
     ctx = Context(quick=quick)
-    inputs = {"seeds": dict(ctx.seeds)}
+    inputs: dict[str, Any] = {"seeds": {}}  # none given: each section's seeds are its defaults
     if use_cache:
         hit = cache.load(key, ctx.quick, inputs)
         if hit is not None:

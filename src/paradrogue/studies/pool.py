@@ -105,8 +105,7 @@ def run_calls(pairs: Sequence[tuple[Callable, Sequence[Any]]], label: str | None
     """``[fn(*args) for fn, args in pairs]``, on the installed executor when there is one
     (a single call only while no other thread's map holds it; module docstring); with none
     installed, ``workers`` > 1 runs them on a local pool of that many processes started for
-    this call. ``label``: progress is
-    reported under it, one unit per finished call."""
+    this call. ``label``: progress is reported under it, one unit per finished call."""
     pairs = [(fn, tuple(a)) for fn, a in pairs]
     name = label or "study runs"
     ex = _EXECUTOR.get()

@@ -122,7 +122,6 @@ def controller_runs(case: str, seeds: Sequence[int] = SEEDS,
                     ) -> dict[str, list[dict[str, Any]]]:
     """Per design family, the per-seed metrics of ``case`` (the runs on the executor of
     ``studies.pool``, when one is installed)."""
-
     _check_families(case, families)
     if progress is not None:
         progress(f"{case} {', '.join(families)}")
@@ -180,16 +179,14 @@ def design_runs(calls: Sequence[Sequence[Any]], label: str | None = None,
         return run_calls(list(extra) + [(_design_run, tuple(c)) for c in calls],
                          label or "design runs")
     keys = [_run_key(c) for c in calls]
-    missing = list(dict.fromkeys(k for k in keys if memo.get(k) is None))
-    first = {k: c for k, c in zip(keys, calls, strict=True)}
+    got = {k: memo.get(k) for k in keys}  # taken now: storing may empty a full cache
+    missing = [k for k, m in got.items() if m is None]
+    first = dict(zip(keys, calls, strict=True))
     res = run_calls(list(extra) + [(_design_run, tuple(first[k])) for k in missing],
                     label or "design runs")
-    got = dict(zip(missing, res[len(extra):], strict=True))
-    for k, m in got.items():
+    for k, m in zip(missing, res[len(extra):], strict=True):
+        got[k] = m
         memo.put(k, m)
-    for k in keys:
-        if k not in got:
-            got[k] = memo.get(k)
     return list(res[:len(extra)]) + [dict(got[k]) for k in keys]
 
 
@@ -218,10 +215,9 @@ def _stored(key: BoundKey) -> dict[str, Any] | None:
     return hit if hit is not None else _BOUNDS.get((*key[:3], True))
 
 
-def _have_bound(case: str, seed: int, turbulence_scale: float, minimax: bool) -> bool:
-    """Whether :data:`_BOUNDS` answers the request (a minimax solution also answers a
-    QP-only one)."""
-    return _stored((case, seed, turbulence_scale, minimax)) is not None
+def _busy(key: BoundKey) -> bool:
+    """Whether some thread is computing a bound that answers ``key``."""
+    return key in _BOUNDS_BUSY or (*key[:3], True) in _BOUNDS_BUSY
 
 
 def _claim_bounds(keys: Sequence[BoundKey]) -> list[BoundKey]:
@@ -229,11 +225,7 @@ def _claim_bounds(keys: Sequence[BoundKey]) -> list[BoundKey]:
     thread (the report's sections run side by side and share the bounds); they are marked
     busy until :func:`_store_bounds` releases them."""
     with _BOUNDS_COND:
-        mine = []
-        for k in dict.fromkeys(keys):
-            if _stored(k) is None and k not in _BOUNDS_BUSY and \
-                    (*k[:3], True) not in _BOUNDS_BUSY:
-                mine.append(k)
+        mine = [k for k in dict.fromkeys(keys) if _stored(k) is None and not _busy(k)]
         _BOUNDS_BUSY.update(mine)
         return mine
 
@@ -254,8 +246,7 @@ def _bound_of(key: BoundKey) -> dict[str, Any]:
     from .pool import check_cancelled
 
     with _BOUNDS_COND:
-        while _stored(key) is None and (key in _BOUNDS_BUSY or
-                                        (*key[:3], True) in _BOUNDS_BUSY):
+        while _stored(key) is None and _busy(key):
             _BOUNDS_COND.wait(0.2)
             check_cancelled()
         hit = _stored(key)
@@ -341,7 +332,6 @@ def station_keeping_table(seeds: Sequence[int] = SEEDS, cases: Sequence[str] = t
     ``bound_cases`` (default: all): the cases that get the bound when ``with_bound``. Every
     closed-loop run and bound of the table is one call of a single ``studies.pool`` map
     (the bounds first: the longest)."""
-
     def with_b(case):
         return with_bound and (bound_cases is None or case in bound_cases)
 
@@ -575,7 +565,6 @@ def lag_mismatch_sweep(factors: Sequence[float] = (0.5, 0.75, 1.0, 1.25, 1.5),
     """The plant's actuator lag ``factor`` x the design's (the paper leaves robustness to its
     lag assumption to future work): per design and factor, P(hold 5 cm after 5 s) with the
     Wilson interval and the median max error after 5 s with a bootstrap interval."""
-
     _check_families(case, families)
     rows = []
     res = iter(design_runs([(case, fam, 1.0, int(s), {"actuator_tau_mismatch": float(f)})
