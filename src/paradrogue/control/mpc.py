@@ -146,6 +146,15 @@ class PredictionModel:
         x = y if not self.lagged else np.hstack([y, du])
         return x, du
 
+    def _ss_rows(self, y: np.ndarray, yA: np.ndarray, w: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`_ss` with the reference rows ``y`` (k, 4) and their ``y @ Ac[:4, :4].T``
+        ``yA`` given (the same operations: a controller's fixed reference)."""
+        rhs = -(yA + w[:, :4])
+        du = rhs @ self._B_pinv.T
+        x = y if not self.lagged else np.hstack([y, du])
+        return x, du
+
     def __post_init__(self) -> None:
         object.__setattr__(self, "_B_pinv", np.linalg.pinv(self.Bc[:4, :4] if not self.lagged
                                                            else self._b_joint()))
@@ -281,6 +290,62 @@ def build_qp(pred: PredictionModel, weights: MpcWeights, n_steps: int,
     A = np.vstack(rows)
     return MpcQp(sp.csc_matrix(2.0 * np.triu(H)), sp.csc_matrix(A), np.concatenate(l0),
                  np.concatenate(u0), sp.csr_matrix(Ht), R, Pz, Kz, N, n, m)
+
+
+def _solve_small(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``np.linalg.solve(a, b)`` for a non-singular ``a`` and a vector ``b``: LAPACK's gesv
+    through numpy's own gufunc, without the wrapper's checks and error state (a few
+    microseconds a call); the public call where the gufunc is not there."""
+    try:
+        from numpy.linalg import _umath_linalg
+    except ImportError:  # pragma: no cover - numpy without the private module
+        return np.linalg.solve(a, b)
+    x = _umath_linalg.solve1(a, b, signature="dd->d")
+    if not np.all(np.isfinite(x)):
+        return np.linalg.solve(a, b)  # raises LinAlgError where a is singular
+    return x
+
+
+class _OsqpCalls:
+    """The three OSQP calls of a step (update of q, l, u; warm start; solve) on the
+    extension object under ``osqp.OSQP`` where it is there: the same C calls without the
+    Python wrapper's per-call work (a namespace of every info field, the derivative cache,
+    the clip of l and u at OSQP_INFTY, which the MPC's finite bounds never reach). Otherwise
+    the public methods."""
+
+    def __init__(self, solver) -> None:
+        import osqp
+
+        S = osqp.SolverStatus
+        self.solved, self.capped = S.OSQP_SOLVED, S.OSQP_MAX_ITER_REACHED
+        self.usable = (S.OSQP_SOLVED, S.OSQP_SOLVED_INACCURATE, S.OSQP_MAX_ITER_REACHED)
+        self._public = solver
+        ext = getattr(solver, "_solver", None)
+        self._ext = ext if all(hasattr(ext, a) for a in
+                               ("update_data_vec", "warm_start", "solve", "info",
+                                "solution")) else None
+        try:
+            self._infty = float(solver.constant("OSQP_INFTY"))
+        except Exception:  # pragma: no cover - an OSQP without the constant
+            self._ext = None
+
+    def update(self, q: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> None:
+        if self._ext is None or not (np.all(lo > -self._infty) and np.all(hi < self._infty)):
+            self._public.update(q=q, l=lo, u=hi)
+        else:
+            self._ext.update_data_vec(q=q, l=lo, u=hi)
+
+    def warm_start(self, x: np.ndarray, y: np.ndarray) -> None:
+        (self._ext or self._public).warm_start(x, y)
+
+    def solve(self) -> tuple:
+        """(status value, iterations, x, y)."""
+        if self._ext is None:
+            r = self._public.solve(raise_error=False)
+            return r.info.status_val, r.info.iter, r.x, r.y
+        self._ext.solve()
+        info, sol = self._ext.info, self._ext.solution
+        return info.status_val, info.iter, sol.x, sol.y
 
 
 class MpcController:
@@ -419,6 +484,19 @@ class MpcController:
         td = self.weights.disturbance_time_s
         self._L = 1.0 if td == 0.0 else -math.expm1(-self.period_s / td)
         self._Ed_pinv = np.linalg.pinv(self.pred.Ed)
+        # per-step constants: the target's reference rows (``PredictionModel._ss`` of the
+        # same r at every step, its r-part computed once), the travel and lead limits, and
+        # the QP's vectors, refilled in place at every step
+        self._y_ref = np.zeros((N, 4))
+        self._y_ref[:, 0:2] = np.tile(self._r, (N, 1))
+        self._yA_ref = self._y_ref @ self.pred.Ac[:4, :4].T
+        self._lo_travel = np.full(4, self._travel[0])
+        self._hi_travel = np.full(4, self._travel[1])
+        self._lead = (self.lead_limit_deg(tau, self._rate)
+                      if self.pred.lagged and math.isfinite(self._rate) else None)
+        self._vt = np.zeros(self.qp.n_var)
+        self._lo_qp, self._hi_qp = self.qp.l0.copy(), self.qp.u0.copy()
+        self._osqp = _OsqpCalls(self.solver)
 
     # ------------------------------------------------------------ pieces
     def state_of(self, meas: Measurement) -> np.ndarray:
@@ -445,7 +523,7 @@ class MpcController:
         ab = np.array([meas.alpha_rad, meas.beta_rad]) - self._ab_eq - self._C_ab @ x[:4] \
             - self._D_ab @ (np.asarray(meas.actuator_deg, float) - self.u0)
         g = np.zeros(3)
-        g[1:3] = np.linalg.solve(self._Cg_ed, ab)
+        g[1:3] = _solve_small(self._Cg_ed, ab)
         self._g_trusted = g
         return g
 
@@ -493,36 +571,32 @@ class MpcController:
         g = self.gust_sequence(t_s, meas, x)
         w_d = g @ pred.Gd.T + pred.Ed @ self._d  # (N, n)
         w_c = g @ pred.Gc.T + pred.Ec @ self._d
-        xs, us = pred._ss(np.tile(self._r, (N, 1)), w_c)
-        vt = np.zeros(qp.n_var)
+        xs, us = pred._ss_rows(self._y_ref, self._yA_ref, w_c)
+        vt = self._vt  # its x_0 block stays zero
         vt[n:(N + 1) * n] = xs.reshape(-1)  # x_k's target: the interval before it
         vt[(N + 1) * n:] = us.reshape(-1)
         q = -2.0 * (qp.Ht @ vt)
         q[qp.u_index(0)] -= 2.0 * qp.R @ du_prev
-        lo, hi = qp.l0.copy(), qp.u0.copy()
+        lo, hi = self._lo_qp, self._hi_qp  # the other rows keep qp.l0, qp.u0
         lo[0:n] = hi[0:n] = x
         lo[n:(N + 1) * n] = hi[n:(N + 1) * n] = w_d.reshape(-1)
-        self.solver.update(q=q, l=lo, u=hi)
+        calls = self._osqp
+        calls.update(q, lo, hi)
         if self._warm is not None:
-            self.solver.warm_start(x=self._warm[0], y=self._warm[1])
+            calls.warm_start(self._warm[0], self._warm[1])
         t0 = time.perf_counter()
-        r = self.solver.solve(raise_error=False)
+        st, it, rx, ry = calls.solve()
         self.solve_times_s.append(time.perf_counter() - t0)
-        import osqp
-
-        st = r.info.status_val
-        ok = st in (osqp.SolverStatus.OSQP_SOLVED, osqp.SolverStatus.OSQP_SOLVED_INACCURATE,
-                    osqp.SolverStatus.OSQP_MAX_ITER_REACHED)
-        if ok and r.x is not None and np.all(np.isfinite(r.x)):
-            if st == osqp.SolverStatus.OSQP_MAX_ITER_REACHED:
+        if st in calls.usable and rx is not None and np.all(np.isfinite(rx)):
+            if st == calls.capped:
                 self.n_capped += 1
-            elif st != osqp.SolverStatus.OSQP_SOLVED:
+            elif st != calls.solved:
                 self.n_inaccurate += 1
-            du = r.x[qp.u_index(0)].copy()
-            self._plan = r.x[(N + 1) * n:].reshape(N, m).copy()
-            self._warm = (self._shift(r.x, [(N + 1) * n], [n, m]),
-                          self._shift(r.y, self._row_blocks, self._row_sizes))
-            self.iterations.append(int(r.info.iter))
+            du = rx[qp.u_index(0)].copy()
+            self._plan = rx[(N + 1) * n:].reshape(N, m).copy()
+            self._warm = (self._shift(rx, [(N + 1) * n], [n, m]),
+                          self._shift(ry, self._row_blocks, self._row_sizes))
+            self.iterations.append(int(it))
         else:
             self.n_fallback += 1
             if self._plan is not None and self._plan.shape[0] > 1:
@@ -579,11 +653,10 @@ class MpcController:
 
     def _enforce(self, u: np.ndarray, meas: Measurement) -> np.ndarray:
         """The hard constraints, exactly (the solver meets them to its tolerance)."""
-        lo = np.full(4, self._travel[0])
-        hi = np.full(4, self._travel[1])
-        if self.pred.lagged and math.isfinite(self._rate):
+        lo, hi = self._lo_travel, self._hi_travel
+        lead = self._lead
+        if lead is not None:
             a = np.asarray(meas.actuator_deg, float)
-            lead = self.lead_limit_deg(self._tau, self._rate)
             lo, hi = np.maximum(lo, a - lead), np.minimum(hi, a + lead)
         uc = np.clip(u, lo, hi)
         if np.any(np.abs(uc - u) > 1e-3):
