@@ -57,6 +57,7 @@ from ..mass import drogue_mass_properties, hose_properties, paper_g
 from ..units import RAD_DEG
 from .hose_aero import HoseAeroCoefficients, segment_aero_force
 from .limits import MAX_LINKS, check_links
+from .vec3 import cross3
 
 N_LINKS_MAX = MAX_LINKS  # one limit for every command (dynamics.limits)
 _TOL = 1e-11  # relative residual of the moment balances (moment / (lever * force))
@@ -489,7 +490,7 @@ def _solve(u, kias, fc, ha, wind, n, hose, drogue, g, loads, aero_name, ea, hose
         c = np.column_stack((x, y, z))  # body -> NED
         a, b = alpha_beta_from_air_velocity(c.T @ v_air)
         f_b, m_b = loads(qbar, u, a, b)
-        m_tot = m_b + np.cross(drogue.cg_body_m, c.T @ w_d)
+        m_tot = m_b + cross3(drogue.cg_body_m, c.T @ w_d)
         return m_tot, f_b, m_b, c, a, b
 
     mscale = qbar * paper.TABLE4_CALPHA[4] * COEFF_TO_SI[4] * RAD_DEG  # |dM/dalpha| per rad
@@ -569,7 +570,7 @@ def _solve(u, kias, fc, ha, wind, n, hose, drogue, g, loads, aero_name, ea, hose
                 gvec = fb + 0.5 * (w_l + link_aero_force(e, lk))
             else:  # the force from below at (l + s) e, s / l = T / EA, T = -fb . e
                 gvec = fb * (1.0 - float(fb @ e) / ea) + 0.5 * (w_l + link_aero_force(e, lk))
-            mom = -lk * np.cross(e, gvec) + mb  # about the upper end, torsion part dropped
+            mom = -lk * cross3(e, gvec) + mb  # about the upper end, torsion part dropped
             s = lk * np.linalg.norm(gvec)
             return np.array([mom @ y, mom @ z]) / s
 

@@ -1,9 +1,11 @@
 """3-vector and 3 x 3 helpers of the compiled right-hand side and its load elements:
-``out`` receives the result (no allocation); compiled-only (no Python wrappers)."""
+``out`` receives the result (no allocation); compiled-only (no Python wrappers). And
+:func:`cross3`, the cross product of the Python-side statics."""
 
 from __future__ import annotations
 
 import numba as nb
+import numpy as np
 
 # The 3 x 3 helpers (about 54 call sites in rhs_kernel and its load elements) are inlined by
 # LLVM, not by numba: forceinline marks them alwaysinline, so the machine code is that of an
@@ -55,3 +57,12 @@ def mtv(a, v, out):
 
 
 __all__ = ["helper3", "cross", "skew", "mm", "mv", "mtv"]
+
+
+def cross3(a, b) -> np.ndarray:
+    """``np.cross(a, b)`` of two 3-vectors, bit for bit (numpy's own operations: each
+    component one product minus another, each rounded once), in scalar arithmetic: about
+    1 us a call against numpy's 20 us (the Python Newton statics call it per residual)."""
+    a0, a1, a2 = np.asarray(a, dtype=float).tolist()
+    b0, b1, b2 = np.asarray(b, dtype=float).tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
