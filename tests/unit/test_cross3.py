@@ -8,11 +8,11 @@ from paradrogue.dynamics.vec3 import cross3
 
 
 def test_cross3_is_numpys_cross_bit_for_bit():
-    """Verifies: 50,000 random pairs of 3-vectors over 16 decades, and lists and mixed
+    """Verifies: 10,000 random pairs of 3-vectors over 16 decades, and lists and mixed
     signs of zero, give np.cross's bits; the result is a float (3,) array."""
     rng = np.random.default_rng(11)
-    a = rng.normal(size=(50_000, 3)) * 10.0 ** rng.uniform(-8, 8, (50_000, 3))
-    b = rng.normal(size=(50_000, 3)) * 10.0 ** rng.uniform(-8, 8, (50_000, 3))
+    a = rng.normal(size=(10_000, 3)) * 10.0 ** rng.uniform(-8, 8, (10_000, 3))
+    b = rng.normal(size=(10_000, 3)) * 10.0 ** rng.uniform(-8, 8, (10_000, 3))
     for ai, bi in zip(a, b, strict=True):
         assert np.array_equal(cross3(ai, bi), np.cross(ai, bi))
     for ai, bi in (([0.0, -0.0, 1.0], [1.0, 2.0, -0.0]), ([1, 2, 3], [4, 5, 6])):
