@@ -43,7 +43,10 @@ def _run(tree: Path, case: str, seed: int, minimax: bool) -> dict:
     env = dict(os.environ, PYTHONPATH=str(tree / "src"), OPENBLAS_NUM_THREADS="1",
                OMP_NUM_THREADS="1", MKL_NUM_THREADS="1")
     p = subprocess.run([sys.executable, "-c", _CHILD, case, str(seed), "1" if minimax else "0"],
-                       env=env, capture_output=True, text=True, check=True)
+                       env=env, capture_output=True, text=True)
+    if p.returncode != 0:  # the tree failed on this case: its last error line, no figures
+        lines = p.stderr.strip().splitlines() or [f"exit status {p.returncode}"]
+        return {"error": lines[-1]}
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
@@ -72,6 +75,12 @@ def main() -> int:
             r = {k: _run(args.before if k == "before" else args.after, case, seed, mm)
                  for k in order}
             b, a = r["before"], r["after"]
+            if "error" in b or "error" in a:
+                for k in ("before", "after"):
+                    if "error" in r[k]:
+                        print(f"{case:<14}{seed:>5} | {k} failed: {r[k]['error']}")
+                ok_all = False
+                continue
             same = all(abs(a[k] - b[k]) <= TOL * b[k] for k in ("rms", "max"))
             ratio = b["cpu_s"] / a["cpu_s"]
             ok = same and ratio >= TARGET

@@ -299,3 +299,51 @@ def test_no_causal_controller_beats_the_bound():
 @pytest.mark.parametrize("seed", [2, 3, 4, 5, 6])
 def test_no_causal_controller_beats_the_bound_more_seeds(seed):
     _no_causal_controller_beats_the_bound(seed)
+
+
+
+def test_stall_rule_on_metric_sequences():
+    """Verifies the stall rule's arithmetic: stalled exactly when the last five accepted
+    steps gained less than a tenth of tol together while the prediction lies more than
+    2 tol below the replay; never before five steps, never with the prediction close."""
+    k, f = bound.STALL_STEPS, bound.STALL_FRACTION
+    far = 0.5  # the linear model predicts half the replayed metric
+    assert bound.stall_gain([1.0] * k, 0.1, far) is None  # too few steps to say
+    slow = [1.0] + [1.0 - 0.001 * i for i in range(1, k + 1)]  # 0.5 % over five steps
+    assert bound.stall_gain(slow, 0.1, far) == pytest.approx(0.005)
+    assert bound.stall_gain(slow, 0.1, 0.15) is None  # prediction within 2 tol: go on
+    assert bound.stall_gain(slow, 0.1, float("nan")) is None  # no prediction this time
+    assert bound.stall_gain(slow, 0.02, far) is None  # 0.5 % is not below 0.2 %
+    fast = [1.0, 0.5, 0.4, 0.35, 0.34, 0.339]
+    assert bound.stall_gain(fast, 0.1, far) is None
+    edge = [1.0] * k + [1.0 - f * 0.1]  # exactly the threshold: not stalled
+    assert bound.stall_gain(edge, 0.1, far) is None
+
+
+@pytest.mark.slow
+def test_a_stalled_optimisation_stops_and_says_so():
+    """Verifies the stall rule on a plant whose nonlinearity keeps every step from its
+    prediction (the worst case at 300 KIAS and 20,000 ft, seed 1, 20 s: the linear model
+    predicts about 1 mm RMS, the replays creep near 1.8 mm): the optimiser stops before
+    max_iterations, not converged, its last history entry saying so, once five accepted
+    steps gained less than 1 % together with the prediction far below, and not before; the
+    result is the last iterate's, replayed."""
+    from paradrogue.studies.flight_envelope import _base
+
+    sc = _base(300.0, 20000.0)
+    p = prepare(sc, 1, control=False)
+    r = bound.clairvoyant_bound(p.plant, p.x0, p.reference_ned_m, 20.0, 0.025, 0.1,
+                                p.u_trim_deg, variant="rms", max_iterations=30)
+    assert not r.converged
+    assert r.iterations < 30
+    assert r.history[-1]["accepted"] and "stalled" in r.history[-1]["note"]
+    # the metric before the first step and after each accepted one
+    after = [h["replay_rms_m"] for h in r.history] + [r.replay_rms_error_after_5s_m]
+    gap = [(h["replay_rms_m"] - h["predicted_rms_m"]) / h["replay_rms_m"] for h in r.history]
+    assert bound.stall_gain(after, 0.10, gap[-1]) is not None
+    assert all(bound.stall_gain(after[:j + 2], 0.10, gap[j]) is None
+               for j in range(len(r.history) - 1))
+    rp = bound.replay(p.plant, p.x0, r.u_cmd_deg, 0.025, 0.1)
+    e = rp.joint_ned_m[:, 1:3] - p.reference_ned_m[1:3]
+    assert _window_metrics(rp.t_s, e, 5.0, 20.0)[0] == pytest.approx(
+        r.replay_rms_error_after_5s_m, rel=1e-12)

@@ -31,9 +31,15 @@ lagged), keeping the per-step joint positions as outputs; solve the sparse conve
 (Clarabel; states and commands both variables, the linearised dynamics as equalities) for a
 step with ``|delta u| <= trust`` per command; replay the candidate; accept it if the replayed
 cost fell (ratio of actual to predicted reduction > 0.1), enlarge or shrink the trust region by
-that ratio. Converged: an accepted step whose replayed metric (RMS or max after ``window_s``)
-agrees with the linear prediction within ``tol`` and that was not cut by the trust region
-(the linear model's own optimum) or improved the metric by less than 1 %.
+that ratio. Converged: the linear model's own optimum about the current trajectory (the
+step not cut by the trust region) predicts the replayed metric (RMS or max after
+``window_s``) within ``tol``, and no holding moment of the replay reaches the breakaway
+moment. Stopped without converging: no step accepted, ``max_iterations`` replays reached,
+or stalled, the last ``STALL_STEPS`` accepted steps together improving the metric by less
+than ``STALL_FRACTION`` of ``tol`` (1 % at 10 %) while the linear model still predicts
+more than ``STALL_GAP`` tol below the replay (the plant's nonlinearity keeps the steps from
+their prediction; the history's last entry says so). A result that
+did not converge is the last iterate's: an upper estimate of the bound.
 
 Joint mode: a one-period call ends with the breakaway test of its last step made with the old
 command; the continuous loop makes that test with the new command. So the next period starts
@@ -72,13 +78,18 @@ from ..frames import quat_exp, quat_log_relative, quat_multiply_batch
 VARIANTS = ("rms", "minimax")
 N_POLYGON = 16  # sides of the polygon norm of the minimax variant
 RATE_MARGIN = 0.02  # the rate constraint holds 2 % below the limit (linearisation error)
-HOLD_MARGIN = 0.03
+HOLD_MARGIN = 0.03  # the holding moment is kept 3 % below the breakaway moment M_s
 # the convex steps' interior-point accuracy: relative and absolute duality gap of the scaled
 # objective, no iterative refinement of the KKT solves. The outer loop replays every step in
 # the nonlinear plant and compares it with the prediction to ``tol`` (10 %), so a gap of 1e-6
 # (steps within about 1e-4 deg of the exact optimum of the linear model) costs it nothing and
 # halves the solve (fewer iterations, each without refinement).
-STEP_TOL_GAP = 1e-6  # the holding moment is kept 3 % below the breakaway moment M_s
+STEP_TOL_GAP = 1e-6
+# stalled (module docstring): 5 accepted steps that together improve the metric by less
+# than a tenth of the tolerance ``tol`` (1 % at the default 10 %)
+STALL_STEPS = 5
+STALL_FRACTION = 0.1  # of tol
+STALL_GAP = 2.0  # of tol: the prediction that far below the replay (not about to converge)
 
 
 # ---------------------------------------------------------------- tangent coordinates
@@ -282,6 +293,19 @@ def replay(plant: PackedPlant, x0: np.ndarray, u_cmd_deg: np.ndarray, dt_s: floa
         xs[k + 1] = xe
     t = float(t0_s) + np.arange(n * n_ctrl + 1) * float(dt_s)
     return Replay(xs, stick, t, rj, rates, slips / max(1, n * n_ctrl), hold, stuck)
+
+
+def stall_gain(metrics: list[float], tol: float, predicted_gap: float) -> float | None:
+    """The relative gain of the last ``STALL_STEPS`` accepted steps if it is below
+    ``STALL_FRACTION * tol`` while the linear model still predicts more than ``STALL_GAP *
+    tol`` below the replayed metric (``predicted_gap``, relative): the optimiser has
+    stalled. Else None. ``metrics``: the metric before the first step and after each
+    accepted one."""
+    if len(metrics) <= STALL_STEPS or not predicted_gap > STALL_GAP * tol:
+        return None
+    before = metrics[-1 - STALL_STEPS]
+    gain = (before - metrics[-1]) / before if before > 0.0 else 0.0
+    return gain if gain < STALL_FRACTION * tol else None
 
 
 def _steps_per_period(dt_s: float, period_s: float) -> int:
@@ -762,6 +786,7 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
     last_lin = None
     full = umax - umin
     replays = 1
+    progress_of = [rms if variant == "rms" else mx]  # the metric after each accepted step
     while it < int(max_iterations):
         progress.report(f"{variant} iterations (at most)", it, int(max_iterations))
         it += 1
@@ -863,6 +888,13 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
         history.append(rec)
         if not accepted:
             break
+        progress_of.append(rms if variant == "rms" else mx)
+        m_pred = p_show[0] if variant == "rms" else p_show[1]
+        gain = stall_gain(progress_of, tol, (m_cur - m_pred) / m_cur if m_cur > 0.0 else 0.0)
+        if gain is not None:
+            rec["note"] = (f"stalled: the last {STALL_STEPS} accepted steps improved the "
+                           f"metric by {gain:.2%}")
+            break
     # the result in the real plant (identical to the optimised one if the joint stayed stuck)
     rp_true = replay(plant, x0, u, dt_s, period_s, stick_at_start, t0_s=t_begin,
                      substeps=substeps)
@@ -879,5 +911,5 @@ def clairvoyant_bound(plant: PackedPlant, x0: np.ndarray, reference_ned_m, durat
                        linearisation=last_lin)
 
 
-__all__ = ["clairvoyant_bound", "BoundResult", "replay", "Replay", "VARIANTS",
+__all__ = ["clairvoyant_bound", "BoundResult", "replay", "Replay", "VARIANTS", "stall_gain",
            "plant_travel_deg"]

@@ -16,6 +16,13 @@ def _cell(d: dict[str, Any]) -> str:
     return "-" if r is None or m is None else f"{r:.3f} / {m:.3f}"
 
 
+def _bound_cell(d: dict[str, Any]) -> str:
+    """The bound's cell: its RMS / max, marked where the optimiser did not converge (the
+    last iterate's errors: an upper estimate, not the bound)."""
+    c = _cell(d)
+    return c if d.get("converged", True) or "error" in d else f"{c} (not converged)"
+
+
 def flight_envelope_section(ctx: Context) -> Section:
     """The paper's drogue (extrapolated outside 90-130 KIAS) and a passive drogue from 100 to
     300 KIAS at two altitudes: catenary, envelope, and the worst case of MPC and lqr-ff
@@ -40,7 +47,7 @@ def flight_envelope_section(ctx: Context) -> Section:
                      "failed" if "error" in vc else f"{vc['aft_m']:.2f} / {vc['below_m']:.2f}",
                      "failed" if "error" in env else
                      f"{env['east_max_m']:.2f} / {env['down_min_m']:.2f}..{env['down_max_m']:.2f}",
-                     _cell(p.get("bound", {})) if "bound" in p else "not computed",
+                     _bound_cell(p["bound"]) if "bound" in p else "not computed",
                      _cell(p["mpc"]), _cell(p["lqr-ff"]), _cell(p["passive"]),
                      "yes" if p["holds_5cm"] else "no"])
     tab = Table(f"Worst case (seed {seed}) across the flight envelope: hose end aft / below "

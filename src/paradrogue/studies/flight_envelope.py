@@ -114,7 +114,12 @@ def _point(kias: float, altitude_ft: float, seed: int, with_bound: bool) -> dict
         out[fam] = _guarded(lambda fam=fam: _keep(run_metrics(with_design(sc, fam), seed)))
     out["passive"] = _guarded(lambda: _keep(run_metrics(pas, seed)))
     if with_bound:
-        out["bound"] = _guarded(lambda: _keep(bound_summary(sc, seed, minimax=False)))
+        def bound() -> dict[str, Any]:
+            b = bound_summary(sc, seed, minimax=False)
+            return {**_keep(b), "converged": bool(b["converged"])}
+
+        # not converged: the last iterate's errors, an upper estimate (the cell says so)
+        out["bound"] = _guarded(bound)
     best = [out[f]["max_error_after_5s_m"] for f in FAMILIES
             if out[f].get("max_error_after_5s_m") is not None]
     out["holds_5cm"] = bool(best) and min(best) <= HOLD_TOLERANCE_M
