@@ -17,6 +17,10 @@ A controller of your own is any object with ``period_s`` and ``step(t_s, meas)``
 
 __version__ = "0.1.0"
 
+from . import compile_lock as _compile_lock  # noqa: E402
+
+_compile_lock.install()  # before any kernel compiles: one compile per kernel across processes
+
 from .api import (  # noqa: E402
     Scenario,
     SimulationResult,

@@ -3,7 +3,8 @@ its own layer or below, and there are no import cycles between modules.
 
 Layers, bottom up:
 1. foundations: units, frames, atmosphere, paper, errors, io, protocols, plugins, flowfield,
-   progress, resources, locks, figure_io (matplotlib's new figure and atomic save)
+   progress, resources, locks, figure_io (matplotlib's new figure and atomic save),
+   compile_lock
 2. physics models: aero, mass, disturbances, dynamics, control, estimation (dynamics knows
    nothing of control, disturbances, estimation or studies: a controller reaches the loop by
    a protocol, a wind source as a record or the compiled closed form of flowfield)
@@ -24,7 +25,7 @@ PKG = Path(__file__).resolve().parents[2] / "src" / "paradrogue"
 LAYER = {
     "units": 1, "frames": 1, "atmosphere": 1, "paper": 1, "errors": 1, "io": 1, "memo": 1,
     "protocols": 1, "plugins": 1, "flowfield": 1, "progress": 1, "resources": 1, "locks": 1,
-    "figure_io": 1,
+    "figure_io": 1, "compile_lock": 1,
     "aero": 2, "mass": 2, "disturbances": 2, "dynamics": 2, "control": 2, "estimation": 2,
     "scenarios": 3, "metrics": 3, "results": 3, "capture": 3, "hose_loads": 3,
     "studies": 4, "campaign": 4,
