@@ -10,7 +10,8 @@ while the others wait, and then they load it from the cache (numba's own first s
 compile). The lock is taken inside numba's process-wide compiler lock, so the threads of one
 process never contend for it, and a kernel's callees are compiled (and locked) while the
 caller's lock is held, in the call graph's order, which has no cycles. Where the lock file
-cannot be made or ``flock`` is refused, the compile goes on unlocked, as numba's own.
+cannot be made or ``flock`` is refused, or the holder has not finished within
+:data:`LOCK_WAIT_S`, the compile goes on unlocked, as numba's own.
 Nothing changes in what is compiled, or in the results: only who compiles.
 """
 
@@ -23,6 +24,9 @@ from typing import Any
 # the modules whose cached dispatchers are compiled under the lock
 LOCKED_PREFIXES: tuple[str, ...] = ("paradrogue.",)
 _STATE: dict[str, Any] = {"installed": False}
+# the longest wait for another process's compile of a kernel (the longest takes about 50 s
+# on two busy cores); then this process compiles it too, as without the lock
+LOCK_WAIT_S = 600.0
 
 
 def lock_path(dispatcher: Any) -> str | None:
@@ -39,6 +43,30 @@ def lock_path(dispatcher: Any) -> str | None:
     return os.path.join(directory, os.path.splitext(index)[0] + ".compile-lock")
 
 
+def _acquire(fd: int, wait_s: float | None = None) -> bool:
+    """Take the exclusive lock on ``fd``, waiting at most ``wait_s`` (default
+    :data:`LOCK_WAIT_S`) for a holder to finish its compile. False (and the compile goes on
+    unlocked) where ``flock`` is refused, or the holder did not finish in time: a process
+    stopped mid-compile must not stop the others."""
+    import time
+
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - no flock on this platform
+        return False
+    deadline = time.monotonic() + (LOCK_WAIT_S if wait_s is None else wait_s)
+    while True:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return True
+        except BlockingIOError:
+            if time.monotonic() >= deadline:
+                return False
+            time.sleep(0.02)
+        except OSError:
+            return False
+
+
 def _locked(compile_fn: Callable, compiler_lock: Any) -> Callable:
     def compile(self, sig):  # noqa: A001 - numba's method name
         path = lock_path(self)
@@ -50,12 +78,7 @@ def _locked(compile_fn: Callable, compiler_lock: Any) -> Callable:
             except OSError:
                 return compile_fn(self, sig)
             try:
-                try:
-                    import fcntl
-
-                    fcntl.flock(fd, fcntl.LOCK_EX)
-                except (OSError, ImportError):
-                    pass  # no flock here: compile as numba would
+                _acquire(fd)
                 return compile_fn(self, sig)
             finally:
                 os.close(fd)  # releases the lock
@@ -81,4 +104,4 @@ def install() -> bool:
     return True
 
 
-__all__ = ["install", "lock_path", "LOCKED_PREFIXES"]
+__all__ = ["install", "lock_path", "LOCKED_PREFIXES", "LOCK_WAIT_S"]

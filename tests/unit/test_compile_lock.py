@@ -81,3 +81,22 @@ def test_lock_path_only_for_this_package_s_cached_kernels():
 
     assert compile_lock.lock_path(uncached) is None  # this test module: not paradrogue's
     assert compile_lock.install() is True  # idempotent
+
+
+def test_a_held_lock_is_waited_for_at_most_the_limit(tmp_path):
+    """Verifies: a lock another holder keeps is given up after the wait limit (the compile
+    then goes on unlocked), and taken at once when free."""
+    import fcntl
+
+    path = tmp_path / "k.compile-lock"
+    holder = os.open(path, os.O_RDWR | os.O_CREAT)
+    fcntl.flock(holder, fcntl.LOCK_EX)
+    fd = os.open(path, os.O_RDWR)
+    try:
+        t0 = time.monotonic()
+        assert compile_lock._acquire(fd, wait_s=0.2) is False
+        assert 0.15 <= time.monotonic() - t0 < 5.0
+        os.close(holder)
+        assert compile_lock._acquire(fd, wait_s=0.2) is True
+    finally:
+        os.close(fd)
