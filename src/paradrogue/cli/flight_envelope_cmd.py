@@ -51,7 +51,10 @@ def flight_envelope(airspeeds_kias: str, altitudes_ft: str, seed: int, no_bound:
                "below the exit [m] (paper / passive drogue)")
     def m(p: dict, part: str) -> str:
         v = p.get(part, {}).get("max_error_after_5s_m")
-        return "-" if v is None else f"{v:.3f}"
+        if v is None:
+            return "-"
+        # a bound whose optimiser did not converge: the last iterate's, an upper estimate
+        return f"{v:.3f}" + (" (not converged)" if p[part].get("converged") is False else "")
 
     def b(p: dict, part: str) -> str:
         v = p[part].get("below_m")
