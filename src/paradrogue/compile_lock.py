@@ -23,7 +23,6 @@ from typing import Any
 
 # the modules whose cached dispatchers are compiled under the lock
 LOCKED_PREFIXES: tuple[str, ...] = ("paradrogue.",)
-_STATE: dict[str, Any] = {"installed": False}
 # the longest wait for another process's compile of a kernel (the longest takes about 50 s
 # on two busy cores); then this process compiles it too, as without the lock
 LOCK_WAIT_S = 600.0
@@ -90,17 +89,14 @@ def _locked(compile_fn: Callable, compiler_lock: Any) -> Callable:
 def install() -> bool:
     """Put the lock around this package's compiles (once per process; idempotent). False
     where numba's dispatcher is not the one this was written for (then nothing changes)."""
-    if _STATE["installed"]:
-        return True
     try:
         from numba.core.compiler_lock import global_compiler_lock
         from numba.core.dispatcher import Dispatcher
     except ImportError:  # pragma: no cover - numba without these modules
         return False
     current = Dispatcher.compile
-    if not getattr(current, "paradrogue_locked", False):
+    if not getattr(current, "paradrogue_locked", False):  # not installed yet
         Dispatcher.compile = _locked(current, global_compiler_lock)
-    _STATE["installed"] = True
     return True
 
 

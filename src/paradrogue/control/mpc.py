@@ -141,10 +141,7 @@ class PredictionModel:
         """Row-wise (many targets): r (k, 2), w (k, n)."""
         y = np.zeros((r.shape[0], 4))
         y[:, 0:2] = r
-        rhs = -(y @ self.Ac[:4, :4].T + w[:, :4])
-        du = rhs @ self._B_pinv.T
-        x = y if not self.lagged else np.hstack([y, du])
-        return x, du
+        return self._ss_rows(y, y @ self.Ac[:4, :4].T, w)
 
     def _ss_rows(self, y: np.ndarray, yA: np.ndarray, w: np.ndarray
                  ) -> tuple[np.ndarray, np.ndarray]:

@@ -56,9 +56,6 @@ def mtv(a, v, out):
     out[0], out[1], out[2] = x, y, z
 
 
-__all__ = ["helper3", "cross", "skew", "mm", "mv", "mtv"]
-
-
 def cross3(a, b) -> np.ndarray:
     """``np.cross(a, b)`` of two 3-vectors, bit for bit (numpy's own operations: each
     component one product minus another, each rounded once), in scalar arithmetic: about
@@ -66,3 +63,7 @@ def cross3(a, b) -> np.ndarray:
     a0, a1, a2 = np.asarray(a, dtype=float).tolist()
     b0, b1, b2 = np.asarray(b, dtype=float).tolist()
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
+__all__ = ["helper3", "cross", "skew", "mm", "mv", "mtv", "cross3"]
+
