@@ -28,6 +28,7 @@ from typing import Any
 
 from .. import __version__
 from .. import progress as _progress
+from . import warmup
 from .context import Context, SectionBuilder, figure_png, make_figure  # noqa: F401
 from .model import ReportData, Section
 
@@ -170,8 +171,14 @@ def build_report(quick: bool = False,
                 done.append(_run_section(quick, key, title, fn, use_cache))
         else:
             tell("starting", 0)
-            done = _sections_side_by_side(builders, quick, use_cache,
-                                          lambda i, title: tell(title, i))
+            # the full report: the optional-path kernels compiled beside the early sections
+            # (report.warmup; the quick report needs too few of them to gain)
+            ahead = warmup.start() if scheduler is None and not quick else None
+            try:
+                done = _sections_side_by_side(builders, quick, use_cache,
+                                              lambda i, title: tell(title, i))
+            finally:
+                warmup.stop(ahead)
     tell("done", n)
     seeds: dict[str, int] = {}
     config: dict[str, Any] = {}
