@@ -109,3 +109,35 @@ def test_persistent_pool_switches_its_workers_to_another_scenario() -> None:
     with LocalPoolExecutor(2) as ex:
         assert second == rows(ex, b)
     assert first != second and third == first
+
+
+class _RecordingExecutor:
+    """An executor that runs the tasks here, in the order it is given them, and records it."""
+
+    n_workers = 2
+
+    def __init__(self) -> None:
+        self.given: list[int] = []
+
+    def run(self, runner, spec, tasks, batch_size=None):
+        for t in tasks:
+            self.given.append(t.run_id)
+            out = pool.call_task(spec, t.overrides, t.seed)
+            yield {"run_id": t.run_id, "status": "ok", "metric_result": out["result"]}
+
+
+def test_an_order_sets_what_the_pool_gets_first_not_the_results_order() -> None:
+    """``order``: the pool is given the calls in that order (e.g. the costliest first); the
+    results come back in the calls' order, as without it and as the serial run makes them."""
+    import math
+
+    calls = [(float(x),) for x in (1, 4, 9, 16)]
+    serial = pool.map_calls(math.sqrt, calls)
+    ex = _RecordingExecutor()
+    with pool.using(ex):
+        pooled = pool.map_calls(math.sqrt, calls, order=[3, 1, 0, 2])
+    assert ex.given == [3, 1, 0, 2]
+    assert pooled == serial == [1.0, 2.0, 3.0, 4.0]
+    for bad in ([0, 1, 2], [0, 1, 2, 2], [0, 1, 2, 4]):
+        with pytest.raises(ValueError, match="permutation"):
+            pool.map_calls(math.sqrt, calls, order=bad)

@@ -17,6 +17,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from .. import paper
+from ..atmosphere import altitude_ft_to_m, flight_condition
 from ..errors import InputError
 from ..metrics import HOLD_TOLERANCE_M
 from ..units import FT_M
@@ -147,7 +148,12 @@ def flight_envelope_study(airspeeds_kias: Sequence[float] = AIRSPEEDS_KIAS,
             for v in airspeeds_kias]
     if progress is not None:
         progress(f"{len(grid)} flight conditions")
-    points = map_calls(flight_point, grid, "flight conditions")
+    # the pool is given the fastest true airspeeds first: the costliest points (measured:
+    # 11 s at 300 KIAS / 20,000 ft, where the bound stalls, 1-2 s at the others), so that
+    # none of them is left running alone at the end while the other worker waits
+    tas = [flight_condition(v, altitude_ft_to_m(h)).true_airspeed_mps for v, h, _, _ in grid]
+    points = map_calls(flight_point, grid, "flight conditions",
+                       order=sorted(range(len(grid)), key=lambda i: (-tas[i], i)))
     out_kias = sorted({p["airspeed_kias"] for p in points if p["aero_extrapolated"]})
     if out_kias:
         lo_d, hi_d = paper.AIRSPEED_RANGE_KIAS

@@ -100,20 +100,34 @@ def call_task(scenario_spec: dict, overrides: dict, seed: int) -> dict[str, str]
                                        ).decode("ascii")}
 
 
+def _check_order(order: Sequence[int] | None, n: int) -> list[int] | None:
+    if order is None:
+        return None
+    out = [int(i) for i in order]
+    if sorted(out) != list(range(n)):
+        raise ValueError(f"order must be a permutation of range({n}), not {list(order)!r}")
+    return out
+
+
 def run_calls(pairs: Sequence[tuple[Callable, Sequence[Any]]], label: str | None = None,
-              workers: int | None = None) -> list[Any]:
+              workers: int | None = None, order: Sequence[int] | None = None) -> list[Any]:
     """``[fn(*args) for fn, args in pairs]``, on the installed executor when there is one
     (a single call only while no other thread's map holds it; module docstring); with none
     installed, ``workers`` > 1 runs them on a local pool of that many processes started for
-    this call. ``label``: progress is reported under it, one unit per finished call."""
+    this call. ``label``: progress is reported under it, one unit per finished call.
+    ``order``: the order the pool is given the calls in (a permutation of their indices;
+    default as given), e.g. the costliest first, so that no long call runs alone at the end
+    of the map while the other workers wait; the results are in the calls' order either
+    way, and a serial run makes them as given."""
     pairs = [(fn, tuple(a)) for fn, a in pairs]
+    sequence = _check_order(order, len(pairs))
     name = label or "study runs"
     ex = _EXECUTOR.get()
     if ex is None and workers is not None and workers > 1 and len(pairs) > 1:
         from ..campaign.executors import LocalPoolExecutor
 
         with LocalPoolExecutor(min(int(workers), len(pairs))) as own, using(own):
-            return run_calls(pairs, label)
+            return run_calls(pairs, label, order=sequence)
     if ex is not None and len(pairs) == 1 and getattr(ex, "n_workers", 1) >= 2 and \
             _EXECUTOR_LOCK.acquire(blocking=False):
         # a single call goes to the pool when no other thread's map holds it: this thread
@@ -130,16 +144,17 @@ def run_calls(pairs: Sequence[tuple[Callable, Sequence[Any]]], label: str | None
             progress.report(name, k + 1, len(pairs))
         return out
     with holding_executor():
-        return _on_executor(ex, pairs, name)
+        return _on_executor(ex, pairs, name, sequence)
 
 
-def _on_executor(ex: Any, pairs: list[tuple[Callable, tuple]], name: str) -> list[Any]:
-    """The calls on ``ex``, whose lock the caller holds."""
+def _on_executor(ex: Any, pairs: list[tuple[Callable, tuple]], name: str,
+                 order: list[int] | None = None) -> list[Any]:
+    """The calls on ``ex``, whose lock the caller holds, given to it in ``order``."""
     from ..campaign.executors import RunTask
 
     refs = [_ref(fn) for fn, _ in pairs]
-    tasks = [RunTask(i, 0, {"fn": ref, "args": list(a)})
-             for i, (ref, (_, a)) in enumerate(zip(refs, pairs, strict=True))]
+    tasks = [RunTask(i, 0, {"fn": refs[i], "args": list(pairs[i][1])})
+             for i in (range(len(pairs)) if order is None else order)]
     res: list[Any] = [None] * len(pairs)
     done = 0
     progress.report(name, 0, len(pairs))
@@ -157,9 +172,9 @@ def _on_executor(ex: Any, pairs: list[tuple[Callable, tuple]], name: str) -> lis
 
 
 def map_calls(fn: Callable, calls: Sequence[Sequence[Any]], label: str | None = None,
-              workers: int | None = None) -> list[Any]:
+              workers: int | None = None, order: Sequence[int] | None = None) -> list[Any]:
     """``[fn(*args) for args in calls]`` (:func:`run_calls`)."""
-    return run_calls([(fn, a) for a in calls], label or fn.__name__, workers)
+    return run_calls([(fn, a) for a in calls], label or fn.__name__, workers, order)
 
 
 __all__ = ["map_calls", "run_calls", "using", "installed", "workers", "call_task", "RUNNER",
