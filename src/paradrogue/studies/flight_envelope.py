@@ -151,9 +151,14 @@ def flight_envelope_study(airspeeds_kias: Sequence[float] = AIRSPEEDS_KIAS,
     # the pool is given the fastest true airspeeds first: the costliest points (measured:
     # 11 s at 300 KIAS / 20,000 ft, where the bound stalls, 1-2 s at the others), so that
     # none of them is left running alone at the end while the other worker waits
-    tas = [flight_condition(v, altitude_ft_to_m(h)).true_airspeed_mps for v, h, _, _ in grid]
-    points = map_calls(flight_point, grid, "flight conditions",
-                       order=sorted(range(len(grid)), key=lambda i: (-tas[i], i)))
+    # (a condition the atmosphere refuses keeps the grid's order: its point names the field)
+    try:
+        tas = [flight_condition(v, altitude_ft_to_m(h)).true_airspeed_mps
+               for v, h, _, _ in grid]
+        order = sorted(range(len(grid)), key=lambda i: (-tas[i], i))
+    except (InputError, ValueError):
+        order = None
+    points = map_calls(flight_point, grid, "flight conditions", order=order)
     out_kias = sorted({p["airspeed_kias"] for p in points if p["aero_extrapolated"]})
     if out_kias:
         lo_d, hi_d = paper.AIRSPEED_RANGE_KIAS
