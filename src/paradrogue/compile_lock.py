@@ -28,18 +28,25 @@ LOCKED_PREFIXES: tuple[str, ...] = ("paradrogue.",)
 LOCK_WAIT_S = 600.0
 
 
+def cache_index_path(dispatcher: Any) -> str | None:
+    """The path of ``dispatcher``'s numba cache index (which need not exist yet), or None:
+    not cached (numba's NullCache, ``cache=False``)."""
+    cache = getattr(dispatcher, "_cache", None)
+    directory = getattr(cache, "_cache_path", None)
+    index = getattr(getattr(cache, "_cache_file", None), "_index_name", None)
+    if not directory or not index:
+        return None
+    return os.path.join(directory, index)
+
+
 def lock_path(dispatcher: Any) -> str | None:
     """The lock file of ``dispatcher``'s compiles (beside its cache index), or None: not one
     of :data:`LOCKED_PREFIXES`' dispatchers, or not cached."""
     mod = getattr(getattr(dispatcher, "py_func", None), "__module__", None) or ""
     if not mod.startswith(LOCKED_PREFIXES):
         return None
-    cache = getattr(dispatcher, "_cache", None)
-    directory = getattr(cache, "_cache_path", None)
-    index = getattr(getattr(cache, "_cache_file", None), "_index_name", None)
-    if not directory or not index:  # NullCache: cache=False
-        return None
-    return os.path.join(directory, os.path.splitext(index)[0] + ".compile-lock")
+    index = cache_index_path(dispatcher)
+    return None if index is None else os.path.splitext(index)[0] + ".compile-lock"
 
 
 def _acquire(fd: int, wait_s: float | None = None) -> bool:
@@ -100,4 +107,4 @@ def install() -> bool:
     return True
 
 
-__all__ = ["install", "lock_path", "LOCKED_PREFIXES", "LOCK_WAIT_S"]
+__all__ = ["install", "lock_path", "cache_index_path", "LOCKED_PREFIXES", "LOCK_WAIT_S"]

@@ -301,7 +301,6 @@ def test_no_causal_controller_beats_the_bound_more_seeds(seed):
     _no_causal_controller_beats_the_bound(seed)
 
 
-
 def test_stall_rule_on_metric_sequences():
     """Verifies the stall rule's arithmetic: stalled exactly when the last five accepted
     steps gained less than a tenth of tol together while the prediction lies more than

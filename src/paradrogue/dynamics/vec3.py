@@ -66,4 +66,3 @@ def cross3(a, b) -> np.ndarray:
 
 
 __all__ = ["helper3", "cross", "skew", "mm", "mv", "mtv", "cross3"]
-

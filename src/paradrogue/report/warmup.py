@@ -41,16 +41,12 @@ def kernels() -> list[Any]:
     return [integrate._run_loop_full, integrate._rhs_entry_full, regulator.LOOPS[1]]
 
 
-def _cached(dispatcher: Any) -> bool:
-    cache = getattr(dispatcher, "_cache", None)
-    directory = getattr(cache, "_cache_path", None)
-    index = getattr(getattr(cache, "_cache_file", None), "_index_name", None)
-    return bool(directory and index and os.path.exists(os.path.join(directory, index)))
-
-
 def needed() -> bool:
     """Whether some of :func:`kernels` has no numba cache entry yet."""
-    return not all(_cached(k) for k in kernels())
+    from ..compile_lock import cache_index_path
+
+    indexes = [cache_index_path(k) for k in kernels()]
+    return not all(p is not None and os.path.exists(p) for p in indexes)
 
 
 def run() -> None:
